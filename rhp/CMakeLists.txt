@@ -1,0 +1,5 @@
+add_subdirectory(core)
+add_subdirectory(body)
+add_subdirectory(symbol)
+add_subdirectory(behavior)
+add_subdirectory(motion)

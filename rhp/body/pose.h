@@ -1,0 +1,49 @@
+// rhp::body — postures and the skeleton they pose. A Pose is a local rotation
+// per humanoid bone plus the root (hips) translation; a Skeleton holds each
+// bone's rest offset from its parent. Rotations are in VRM's normalised frame:
+// identity for every bone is the T-pose, the figure faces +Z, its left is +X.
+#pragma once
+
+#include <array>
+#include <span>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "rhp/body/humanoid.h"
+
+namespace rhp::body {
+
+struct Pose {
+  std::array<glm::quat, kBoneCount> rotation;
+  glm::vec3 root_translation{0.0f};
+
+  // T-pose at the origin.
+  static Pose identity();
+  glm::quat& operator[](Bone b) { return rotation[index(b)]; }
+  const glm::quat& operator[](Bone b) const { return rotation[index(b)]; }
+};
+
+// Rest offsets of each bone's origin from its parent's, in the parent's frame
+// (for hips: from the model origin). Immutable runtime data.
+struct Skeleton {
+  std::array<glm::vec3, kBoneCount> rest_offset{};
+
+  // A 1.7 m human in T-pose, used by the default avatar and the benchmarks.
+  static const Skeleton& default_humanoid();
+};
+
+// Rigid transform (rotation + translation) of a bone in model space.
+struct ModelTransform {
+  glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+  glm::vec3 translation{0.0f};
+};
+
+// Local-to-model for every bone in one forward pass (parents precede children).
+// Writes `out` (caller-owned, kBoneCount entries); allocates nothing.
+void local_to_model(const Skeleton& skeleton, const Pose& pose, std::span<ModelTransform, kBoneCount> out);
+// The same, as column-major 4x4 matrices (what a skinning palette wants).
+void local_to_model(const Skeleton& skeleton, const Pose& pose, std::span<glm::mat4, kBoneCount> out);
+
+}  // namespace rhp::body

@@ -1,0 +1,8 @@
+# Tests mirror the source tree: tests/<module path>/ holds one file per header.
+foreach(module core body symbol behavior motion)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rhp/${module}/CMakeLists.txt)
+    add_subdirectory(rhp/${module})
+  endif()
+endforeach()
+add_subdirectory(fuzz)
+add_subdirectory(e2e)

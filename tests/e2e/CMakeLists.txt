@@ -1,0 +1,1 @@
+# End-to-end: the `rhp` command as a user runs it.
