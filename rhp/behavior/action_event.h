@@ -20,7 +20,8 @@ struct ActionEvent {
   Phase phase = Phase::outward;
   body::PartMask parts;
   std::uint16_t duration_ticks = 0;
-  // The symbol that caused an outward (its target and parameters), if any.
+  // The symbol that caused an outward (its target and parameters), if any; on
+  // a homeward, the latest symbol of the instance it brings home.
   bool from_symbol = false;
   symbol::Symbol symbol;
 

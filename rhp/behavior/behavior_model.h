@@ -32,6 +32,7 @@ struct MentalWeight {
 struct Durations {
   std::uint16_t outward = 0;   // ticks, > 0
   std::uint16_t hold = 0;      // ticks; 0 with a symbol trigger = hold until the symbol is released
+                               // (a spontaneous-only action: its spontaneous hold)
   std::uint16_t homeward = 0;  // ticks, > 0
 };
 
@@ -56,7 +57,7 @@ struct SpontaneousTrigger {
 struct Action {
   std::string name;
   body::PartMask parts;
-  std::int32_t importance = 0;  // of symbol-planned instances
+  std::int32_t importance = 0;  // of symbol-planned instances (spontaneous-only: its spontaneous importance)
   std::optional<SymbolTrigger> symbol_trigger;
   std::optional<SpontaneousTrigger> spontaneous;
   Durations durations;
