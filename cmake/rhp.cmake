@@ -6,6 +6,12 @@ if(RHP_WERROR)
   list(APPEND RHP_WARNINGS -Werror)
 endif()
 
+# With libFuzzer every target gets coverage hooks (fuzzer-no-link), not only the
+# fuzz harness: otherwise the fuzzer is blind to the parsers it is meant to explore.
+if(RHP_LIBFUZZER)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 if(RHP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
@@ -40,7 +46,7 @@ function(rhp_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE RHP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   include(GoogleTest)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
                        PROPERTIES ENVIRONMENT "RHP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 

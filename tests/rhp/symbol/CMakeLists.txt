@@ -1,0 +1,3 @@
+rhp_test(rhp_symbol_tests
+  SOURCES symbol_test.cpp codec_test.cpp transfer_rules_test.cpp
+  DEPS rhp::symbol)
