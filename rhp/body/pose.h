@@ -46,4 +46,30 @@ void local_to_model(const Skeleton& skeleton, const Pose& pose, std::span<ModelT
 // The same, as column-major 4x4 matrices (what a skinning palette wants).
 void local_to_model(const Skeleton& skeleton, const Pose& pose, std::span<glm::mat4, kBoneCount> out);
 
+// Local-to-model that recomputes only what changed since the last call: bones
+// whose local rotation differs bit for bit from the previous pose, and their
+// descendants (a root translation change dirties everything). An avatar that
+// is pointing leaves its legs, head and other hand alone, so most frames
+// redo a third of the skeleton. Results are identical to local_to_model().
+class IncrementalLocalToModel {
+ public:
+  // The first update() computes every bone.
+  IncrementalLocalToModel() = default;
+
+  // Updates and returns the model transforms for `pose`. `skeleton` must be
+  // the same on every call (call reset() to change it). No allocation.
+  std::span<const ModelTransform, kBoneCount> update(const Skeleton& skeleton, const Pose& pose);
+  // Forgets the previous pose: the next update() computes every bone.
+  void reset() { valid_ = false; }
+  // Bones the last update() recomputed.
+  BoneMask last_recomputed() const { return last_recomputed_; }
+  std::span<const ModelTransform, kBoneCount> model() const { return model_; }
+
+ private:
+  Pose previous_{};
+  std::array<ModelTransform, kBoneCount> model_{};
+  BoneMask last_recomputed_ = 0;
+  bool valid_ = false;
+};
+
 }  // namespace rhp::body

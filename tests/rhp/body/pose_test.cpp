@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+
 #include <glm/gtc/quaternion.hpp>
 
 namespace {
@@ -56,6 +58,42 @@ TEST(LocalToModel, MatricesMatchTransforms) {
     EXPECT_NEAR(p.x, q.x, 1e-5f);
     EXPECT_NEAR(p.y, q.y, 1e-5f);
     EXPECT_NEAR(p.z, q.z, 1e-5f);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(IncrementalLocalToModel, MatchesFullPassAfterEveryChange) {
+  const auto& sk = rhp::body::Skeleton::default_humanoid();
+  auto pose = rhp::body::Pose::identity();
+  rhp::body::IncrementalLocalToModel inc;
+  std::array<rhp::body::ModelTransform, rhp::body::kBoneCount> full;
+  // A sequence of edits: one finger, the right upper arm (a subtree), the
+  // hips (everything), nothing, and the root translation.
+  const auto edit = [&](int step) {
+    switch (step) {
+      case 0: pose[Bone::right_index_distal] = glm::angleAxis(0.4f, glm::vec3(0, 0, 1)); break;
+      case 1: pose[Bone::right_upper_arm] = glm::angleAxis(-1.2f, glm::vec3(0, 0, 1)); break;
+      case 2: pose[Bone::hips] = glm::angleAxis(0.2f, glm::vec3(0, 1, 0)); break;
+      case 3: break;
+      case 4: pose.root_translation = {0.0f, 0.0f, 0.5f}; break;
+      default: break;
+    }
+  };
+  (void)inc.update(sk, pose);
+  // Right upper arm subtree: upper arm, lower arm, hand, 15 finger bones.
+  const int expected_recomputed[] = {1, 18, 55, 0, 55};
+  for (int step = 0; step < 5; ++step) {
+    edit(step);
+    const auto got = inc.update(sk, pose);
+    rhp::body::local_to_model(sk, pose, full);
+    EXPECT_EQ(std::popcount(inc.last_recomputed()), expected_recomputed[step]) << "step " << step;
+    for (int i = 0; i < rhp::body::kBoneCount; ++i) {
+      ASSERT_EQ(got[i].rotation, full[i].rotation) << "step " << step << " bone " << i;
+      ASSERT_EQ(got[i].translation, full[i].translation) << "step " << step << " bone " << i;
+    }
   }
 }
 
