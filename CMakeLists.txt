@@ -27,6 +27,7 @@ endif()
 
 add_subdirectory(rhp)
 add_subdirectory(net)
+add_subdirectory(tools)
 add_subdirectory(game)
 if(RHP_BUILD_TESTS)
   add_subdirectory(tests)

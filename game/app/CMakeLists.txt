@@ -1,3 +1,5 @@
-add_executable(rhp main.cpp)
+add_executable(rhp main.cpp alloc_counter.cpp asset_dir.cpp bench_command.cpp demo_command.cpp)
 target_compile_options(rhp PRIVATE ${RHP_WARNINGS})
-target_link_libraries(rhp PRIVATE rhp::core)
+target_include_directories(rhp PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(rhp PRIVATE RHP_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_link_libraries(rhp PRIVATE rhp::behavior rhp::motion rhp::symbol rhp::body rhp::core rhp_bench_runtime)

@@ -1,13 +1,43 @@
-// rhp — the one command: wires the modules together. Subcommands are added by
-// the issues that bring them.
+// rhp — the one command. It is the only place that wires the modules together;
+// each subcommand lives in its own file. Later issues add play, host, join...
 #include <cstdio>
+#include <cstring>
+#include <string>
 #include <string_view>
+#include <vector>
+
+#include "game/app/commands.h"
+
+namespace {
+
+void print_usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: rhp <command> [options]\n"
+               "\n"
+               "commands:\n"
+               "  demo     headless demo of the avatar runtime: planned actions and motions\n"
+               "  bench    benchmarks (rhp bench runtime --avatars 1000 [--json])\n"
+               "  help     this text\n"
+               "\n"
+               "Run `rhp <command> --help` for its options.\n");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: rhp <command> ...\n");
+    print_usage(stderr);
     return 2;
   }
-  (void)argv;
-  return 0;
+  const std::string_view command = argv[1];
+  std::vector<std::string> args(argv + 2, argv + argc);
+  if (command == "demo") return rhp::app::run_demo(args);
+  if (command == "bench") return rhp::app::run_bench(args);
+  if (command == "help" || command == "--help" || command == "-h") {
+    print_usage(stdout);
+    return 0;
+  }
+  std::fprintf(stderr, "rhp: unknown command '%s'\n\n", argv[1]);
+  print_usage(stderr);
+  return 2;
 }
