@@ -209,6 +209,39 @@ TEST(MotionBuffer, OutwardOverAHomewardIsFusedWithIt) {
   EXPECT_EQ(describe(b, small_motion()), "");
 }
 
+// Paper 4.2.3 with its linear f (the format's default, which the small model
+// keeps): frame i of the fusion is Q_h(i) blended toward Q_o(i) by i/(M-1),
+// where Q_h and Q_o are what the homeward and the outward alone would show.
+TEST(MotionBuffer, LinearFusionBlendsByIOverMMinusOne) {
+  const auto folded = [] {
+    MotionBuffer b = fresh();
+    (void)b.push(make("folding_arms", Phase::outward, 0));
+    b.advance(12.0);
+    return b;
+  };
+  MotionBuffer home = folded();
+  MotionBuffer out = folded();
+  MotionBuffer both = folded();
+  ASSERT_TRUE(small_motion().fusion_timing().is_linear());
+  (void)home.push(make("folding_arms", Phase::homeward, 12));
+  (void)out.push(make("pointing", Phase::outward, 12));
+  (void)both.push(make("folding_arms", Phase::homeward, 12));
+  ASSERT_EQ(both.push(make("pointing", Phase::outward, 12)), PushResult::fused);
+  const int m = make("pointing", Phase::outward, 12).duration_ticks;
+  ASSERT_GE(m, 3);
+  for (int i = 0; i < m; ++i) {
+    const double t = 12.0 + i;
+    home.advance(t);
+    out.advance(t);
+    both.advance(t);
+    const float w = static_cast<float>(i) / static_cast<float>(m - 1);
+    for (Bone b : {Bone::right_upper_arm, Bone::right_lower_arm}) {
+      const glm::quat expected = blend(home.posture()[b], out.posture()[b], w);
+      EXPECT_LT(degrees_between(both.posture()[b], expected), 1e-3f) << body::vrm_name(b) << " frame " << i;
+    }
+  }
+}
+
 TEST(MotionBuffer, ResampledMotionMeetsTheSameKeysAtStartAndEnd) {
   MotionBuffer authored = fresh();
   MotionBuffer slow = fresh();
