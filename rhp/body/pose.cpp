@@ -6,12 +6,6 @@
 
 namespace rhp::body {
 
-Pose Pose::identity() {
-  Pose p;
-  p.rotation.fill(glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
-  return p;
-}
-
 namespace {
 
 Skeleton make_default_humanoid() {
@@ -104,7 +98,9 @@ void local_to_model(const Skeleton& skeleton, const Pose& pose, std::span<ModelT
 
 std::span<const ModelTransform, kBoneCount> IncrementalLocalToModel::update(const Skeleton& skeleton,
                                                                            const Pose& pose) {
-  if (!valid_ || std::memcmp(&pose.root_translation, &previous_.root_translation, sizeof(glm::vec3)) != 0) {
+  // Bitwise comparisons on purpose (hence the NOLINTs): -0.0 vs 0.0 or a NaN must still recompute.
+  if (!valid_ ||
+      std::memcmp(&pose.root_translation, &previous_.root_translation, sizeof(glm::vec3)) != 0) {  // NOLINT(bugprone-suspicious-memory-comparison)
     local_to_model(skeleton, pose, model_);
     previous_ = pose;
     valid_ = true;
@@ -114,8 +110,8 @@ std::span<const ModelTransform, kBoneCount> IncrementalLocalToModel::update(cons
   const auto& parent_index = parents().index;
   BoneMask dirty = 0;
   for (int i = 0; i < kBoneCount; ++i) {
-    // Bitwise comparison on purpose: -0.0 vs 0.0 or a NaN must still recompute.
-    const bool changed = std::memcmp(&pose.rotation[i], &previous_.rotation[i], sizeof(glm::quat)) != 0;
+    const bool changed =
+        std::memcmp(&pose.rotation[i], &previous_.rotation[i], sizeof(glm::quat)) != 0;  // NOLINT(bugprone-suspicious-memory-comparison)
     const bool parent_dirty = i > 0 && ((dirty >> parent_index[i]) & 1u) != 0;
     if (!changed && !parent_dirty) continue;
     dirty |= BoneMask{1} << i;

@@ -16,11 +16,17 @@
 namespace rhp::body {
 
 struct Pose {
-  std::array<glm::quat, kBoneCount> rotation;
+  // Default: the T-pose at the origin (glm leaves a quat uninitialised otherwise).
+  std::array<glm::quat, kBoneCount> rotation = identity_rotations();
   glm::vec3 root_translation{0.0f};
 
   // T-pose at the origin.
-  static Pose identity();
+  static Pose identity() { return Pose(); }
+  static std::array<glm::quat, kBoneCount> identity_rotations() {
+    std::array<glm::quat, kBoneCount> r{};
+    r.fill(glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+    return r;
+  }
   glm::quat& operator[](Bone b) { return rotation[index(b)]; }
   const glm::quat& operator[](Bone b) const { return rotation[index(b)]; }
 };

@@ -53,6 +53,7 @@ class Fixed {
   Fixed& operator-=(Fixed b) { return *this = *this - b; }
   Fixed& operator*=(Fixed b) { return *this = *this * b; }
 
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 misreads defaulted <=>.
   friend constexpr auto operator<=>(Fixed a, Fixed b) = default;
   friend constexpr bool operator==(Fixed a, Fixed b) = default;
 

@@ -122,7 +122,8 @@ Status decode_symbols(BinaryReader& r, SymbolList& out) {
     for (int i = 0; i < lay.count; ++i) {
       switch (lay.width[i]) {
         case Width::u8: s.param[i] = r.u8(); break;
-        case Width::i8: s.param[i] = r.i8(); break;
+        // Sign extension is the point: direction components are signed bytes.
+        case Width::i8: s.param[i] = r.i8(); break;  // NOLINT(bugprone-signed-char-misuse)
         case Width::i16: s.param[i] = r.i16(); break;
         // Out-of-range tokens land negative and validate() refuses them.
         case Width::u16: s.param[i] = static_cast<std::int16_t>(r.u16()); break;
