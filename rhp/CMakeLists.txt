@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(body)
+add_subdirectory(json)
 add_subdirectory(symbol)
 add_subdirectory(behavior)
 add_subdirectory(motion)

@@ -1,4 +1,4 @@
 rhp_module(behavior DETERMINISTIC
   SOURCES behavior_model.cpp action_event.cpp action_planner.cpp
   DEPS rhp::symbol rhp::body rhp::core
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS rhp::json)

@@ -3,24 +3,26 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <utility>
 
 #include "rhp/core/binary.h"
+#include "rhp/json/json_reader.h"
 
 namespace rhp::behavior {
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
+using json::kOptional;
+using json::kRequired;
 
 constexpr int kFormatVersion = 1;
 constexpr std::string_view kFormatName = "rhp.behavior";
 // A behavior model is a few kilobytes; the caps keep a hostile file from
 // costing more than a bounded parse.
 constexpr std::size_t kMaxModelBytes = 1 << 20;
-constexpr int kMaxJsonDepth = 16;
+constexpr std::string_view kFileKind = "behavior model";  // as messages name it: "... for a behavior model"
+constexpr std::size_t kMaxJsonDepth = 16;
 constexpr std::int64_t kMaxImportance = 1'000'000;
 constexpr std::int64_t kMaxIdleTicks = 30 * 60 * 10;  // ten minutes at 30 Hz
 static_assert(kMaxIdleTicks <= std::numeric_limits<std::uint16_t>::max());
@@ -50,21 +52,6 @@ bool takes_side(symbol::Label l) {
 
 std::string in_quotes(std::string_view s) { return "\"" + std::string(s) + "\""; }
 
-// RFC 6901: '~' and '/' in a key are escaped so the location stays a pointer.
-std::string pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 std::string fixed_text(Fixed v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v.to_double());
@@ -73,148 +60,13 @@ std::string fixed_text(Fixed v) {
 
 // --- parse ---------------------------------------------------------------
 
-// A first pass over the text that only checks syntax and nesting depth, so the
-// DOM parse never sees a pathologically deep document and a syntax error gets
-// the library's line/column message without exceptions.
-class SyntaxCheck final : public nlohmann::json_sax<Json> {
- public:
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
-  bool start_object(std::size_t) override { return enter(); }
-  bool key(string_t&) override { return true; }
-  bool end_object() override { return leave(); }
-  bool start_array(std::size_t) override { return enter(); }
-  bool end_array() override { return leave(); }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& ex) override {
-    std::string what = ex.what();
-    // Drop the "[json.exception.parse_error.101] " prefix: it names the library, not the problem.
-    if (const auto p = what.find("] "); p != std::string::npos) what.erase(0, p + 2);
-    error = what;
-    return false;
-  }
-
-  std::string error;
-
- private:
-  bool enter() {
-    if (++depth_ > kMaxJsonDepth) {
-      error = "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels";
-      return false;
-    }
-    return true;
-  }
-  bool leave() {
-    --depth_;
-    return true;
-  }
-  int depth_ = 0;
-};
-
-// Checked access to the DOM: every getter tests the type first (nlohmann
-// throws on a wrong-type get), and the first problem is kept with its location.
-class Parser {
- public:
-  explicit Parser(std::string_view source) : source_(source) {}
-
-  bool failed() const { return !error_.empty(); }
-  Error error() const { return fail(error_); }
-
-  bool error_at(const std::string& where, const std::string& what) {
-    if (error_.empty()) error_ = std::string(source_) + ": " + (where.empty() ? "/" : where) + ": " + what;
-    return false;
-  }
-
-  bool object(const Json& j, const std::string& where) {
-    if (!j.is_object()) return error_at(where, "must be an object");
-    return true;
-  }
-  bool array(const Json& j, const std::string& where) {
-    if (!j.is_array()) return error_at(where, "must be an array");
-    return true;
-  }
-
-  // Refuses keys outside `known`: a misspelt key would otherwise be silently ignored.
-  bool only_keys(const Json& j, const std::string& where, std::initializer_list<std::string_view> known) {
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      if (std::find(known.begin(), known.end(), it.key()) == known.end()) {
-        return error_at(where + "/" + pointer_token(it.key()), "unknown key");
-      }
-    }
-    return true;
-  }
-
-  const Json* member(const Json& j, std::string_view key, const std::string& where, bool required) {
-    const auto it = j.find(key);
-    if (it == j.end()) {
-      if (required) error_at(where, "missing " + in_quotes(key));
-      return nullptr;
-    }
-    return &*it;
-  }
-
-  bool string(const Json& j, const std::string& where, std::string& out) {
-    if (!j.is_string()) return error_at(where, "must be a string");
-    out = j.get_ref<const std::string&>();
-    return true;
-  }
-
-  bool integer(const Json& j, const std::string& where, std::int64_t& out) {
-    if (j.is_number_unsigned()) {
-      const auto u = j.get<std::uint64_t>();
-      // Out-of-range values stay out of range; build() names the allowed range.
-      out = u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
-                ? std::numeric_limits<std::int64_t>::max()
-                : static_cast<std::int64_t>(u);
-      return true;
-    }
-    if (j.is_number_integer()) {
-      out = j.get<std::int64_t>();
-      return true;
-    }
-    return error_at(where, "must be an integer");
-  }
-
-  bool fixed(const Json& j, const std::string& where, Fixed& out) {
-    if (!j.is_number()) return error_at(where, "must be a number");
-    const double v = j.get<double>();
-    // Q16.16 holds -32768 .. 32767.99998; a value outside would silently saturate.
-    if (!(v > -32768.0 && v < 32767.0)) return error_at(where, "is outside -32768..32767");
-    out = Fixed::from_double(v);
-    return true;
-  }
-
-  bool string_member(const Json& j, std::string_view key, const std::string& where, std::string& out,
-                     bool required) {
-    const Json* m = member(j, key, where, required);
-    return m == nullptr ? !failed() : string(*m, where + "/" + std::string(key), out);
-  }
-  bool integer_member(const Json& j, std::string_view key, const std::string& where, std::int64_t& out,
-                      bool required) {
-    const Json* m = member(j, key, where, required);
-    return m == nullptr ? !failed() : integer(*m, where + "/" + std::string(key), out);
-  }
-  bool fixed_member(const Json& j, std::string_view key, const std::string& where, Fixed& out, bool required) {
-    const Json* m = member(j, key, where, required);
-    return m == nullptr ? !failed() : fixed(*m, where + "/" + std::string(key), out);
-  }
-
- private:
-  std::string_view source_;
-  std::string error_;
-};
-
-bool parse_action(Parser& p, const Json& j, const std::string& where, RawBehaviorModel::RawAction& a) {
+bool parse_action(json::Reader& p, const Json& j, const std::string& where, RawBehaviorModel::RawAction& a) {
   a.where = where;
   if (!p.object(j, where)) return false;
   if (!p.only_keys(j, where, {"name", "parts", "importance", "trigger", "spontaneous", "ticks"})) return false;
-  if (!p.string_member(j, "name", where, a.name, true)) return false;
+  if (!p.string_member(j, "name", where, a.name, kRequired)) return false;
 
-  const Json* parts = p.member(j, "parts", where, true);
+  const Json* parts = p.member(j, "parts", where, kRequired);
   if (parts == nullptr) return false;
   if (!p.array(*parts, where + "/parts")) return false;
   if (parts->size() > static_cast<std::size_t>(body::kBodyPartCount)) {
@@ -227,27 +79,27 @@ bool parse_action(Parser& p, const Json& j, const std::string& where, RawBehavio
     a.parts.push_back(std::move(name));
   }
 
-  if (!p.integer_member(j, "importance", where, a.importance, false)) return false;
+  if (!p.integer_member(j, "importance", where, a.importance, kOptional)) return false;
 
-  if (const Json* t = p.member(j, "trigger", where, false)) {
+  if (const Json* t = p.member(j, "trigger", where, kOptional)) {
     const std::string tw = where + "/trigger";
     if (!p.object(*t, tw) || !p.only_keys(*t, tw, {"symbol", "side"})) return false;
-    if (!p.string_member(*t, "symbol", tw, a.trigger_symbol, true)) return false;
+    if (!p.string_member(*t, "symbol", tw, a.trigger_symbol, kRequired)) return false;
     if (a.trigger_symbol.empty()) return p.error_at(tw + "/symbol", "empty symbol label");
-    if (!p.string_member(*t, "side", tw, a.trigger_side, false)) return false;
+    if (!p.string_member(*t, "side", tw, a.trigger_side, kOptional)) return false;
     if (t->contains("side") && a.trigger_side.empty()) return p.error_at(tw + "/side", "empty side");
   } else if (p.failed()) {
     return false;
   }
 
-  if (const Json* s = p.member(j, "spontaneous", where, false)) {
+  if (const Json* s = p.member(j, "spontaneous", where, kOptional)) {
     const std::string sw = where + "/spontaneous";
     if (!p.object(*s, sw) || !p.only_keys(*s, sw, {"importance", "weight", "mental", "hold"})) return false;
     a.spontaneous = true;
-    if (!p.integer_member(*s, "importance", sw, a.spontaneous_importance, true)) return false;
-    if (!p.fixed_member(*s, "weight", sw, a.spontaneous_weight, true)) return false;
-    if (!p.integer_member(*s, "hold", sw, a.spontaneous_hold, true)) return false;
-    if (const Json* m = p.member(*s, "mental", sw, false)) {
+    if (!p.integer_member(*s, "importance", sw, a.spontaneous_importance, kRequired)) return false;
+    if (!p.fixed_member(*s, "weight", sw, a.spontaneous_weight, kRequired)) return false;
+    if (!p.integer_member(*s, "hold", sw, a.spontaneous_hold, kRequired)) return false;
+    if (const Json* m = p.member(*s, "mental", sw, kOptional)) {
       const std::string mw = sw + "/mental";
       if (!p.object(*m, mw)) return false;
       if (m->size() > kMaxMentalParameters) {
@@ -257,7 +109,7 @@ bool parse_action(Parser& p, const Json& j, const std::string& where, RawBehavio
       // nlohmann's object is a std::map: keys come out sorted, so the order is canonical.
       for (auto it = m->begin(); it != m->end(); ++it) {
         Fixed w;
-        if (!p.fixed(it.value(), mw + "/" + pointer_token(it.key()), w)) return false;
+        if (!p.fixed(it.value(), p.child(mw, it.key()), w)) return false;
         a.spontaneous_mental.emplace_back(it.key(), w);
       }
     } else if (p.failed()) {
@@ -267,41 +119,31 @@ bool parse_action(Parser& p, const Json& j, const std::string& where, RawBehavio
     return false;
   }
 
-  const Json* ticks = p.member(j, "ticks", where, true);
+  const Json* ticks = p.member(j, "ticks", where, kRequired);
   if (ticks == nullptr) return false;
   const std::string kw = where + "/ticks";
   if (!p.object(*ticks, kw) || !p.only_keys(*ticks, kw, {"outward", "hold", "homeward"})) return false;
-  if (!p.integer_member(*ticks, "outward", kw, a.outward, true)) return false;
-  if (!p.integer_member(*ticks, "hold", kw, a.hold, false)) return false;
-  if (!p.integer_member(*ticks, "homeward", kw, a.homeward, true)) return false;
+  if (!p.integer_member(*ticks, "outward", kw, a.outward, kRequired)) return false;
+  if (!p.integer_member(*ticks, "hold", kw, a.hold, kOptional)) return false;
+  if (!p.integer_member(*ticks, "homeward", kw, a.homeward, kRequired)) return false;
   return true;
 }
 
 Expected<RawBehaviorModel> parse_document(const Json& doc, std::string_view source) {
-  Parser p(source);
+  json::Reader p(source);
   RawBehaviorModel raw;
   raw.source = std::string(source);
   if (!p.object(doc, "")) return p.error();
   if (!p.only_keys(doc, "", {"format", "version", "mental_parameters", "spontaneous", "actions"})) return p.error();
 
-  std::string format;
-  if (!p.string_member(doc, "format", "", format, true)) return p.error();
-  if (format != kFormatName) {
-    p.error_at("/format", "unknown format " + in_quotes(format) + " (expected " + in_quotes(kFormatName) + ")");
-    return p.error();
-  }
+  // The version is checked here as well as in build(): another version may be
+  // shaped differently, and "unsupported version" says more than the first
+  // unknown key would.
   std::int64_t version = 0;
-  if (!p.integer_member(doc, "version", "", version, true)) return p.error();
-  // Checked here as well as in build(): another version may be shaped differently,
-  // and "unsupported version" says more than the first unknown key would.
-  if (version != kFormatVersion) {
-    p.error_at("/version", "unsupported version " + std::to_string(version) + " (this build reads version " +
-                               std::to_string(kFormatVersion) + ")");
-    return p.error();
-  }
+  if (!p.format_and_version(doc, kFormatName, kFormatVersion, version)) return p.error();
   raw.version = kFormatVersion;
 
-  if (const Json* mp = p.member(doc, "mental_parameters", "", false)) {
+  if (const Json* mp = p.member(doc, "mental_parameters", "", kOptional)) {
     if (!p.array(*mp, "/mental_parameters")) return p.error();
     if (mp->size() > kMaxMentalParameters) {
       p.error_at("/mental_parameters", std::to_string(mp->size()) + " mental parameters, over the limit of " +
@@ -313,25 +155,27 @@ Expected<RawBehaviorModel> parse_document(const Json& doc, std::string_view sour
       const Json& m = (*mp)[i];
       MentalParameter param;
       if (!p.object(m, where) || !p.only_keys(m, where, {"name", "initial"})) return p.error();
-      if (!p.string_member(m, "name", where, param.name, true)) return p.error();
-      if (!p.fixed_member(m, "initial", where, param.initial, true)) return p.error();
+      if (!p.string_member(m, "name", where, param.name, kRequired)) return p.error();
+      if (!p.fixed_member(m, "initial", where, param.initial, kRequired)) return p.error();
       raw.mental_parameters.push_back(std::move(param));
     }
   } else if (p.failed()) {
     return p.error();
   }
 
-  if (const Json* sp = p.member(doc, "spontaneous", "", false)) {
+  if (const Json* sp = p.member(doc, "spontaneous", "", kOptional)) {
     if (!p.object(*sp, "/spontaneous") || !p.only_keys(*sp, "/spontaneous", {"idle_ticks", "chance_per_tick"})) {
       return p.error();
     }
-    if (!p.integer_member(*sp, "idle_ticks", "/spontaneous", raw.idle_ticks, true)) return p.error();
-    if (!p.fixed_member(*sp, "chance_per_tick", "/spontaneous", raw.spontaneous_chance, true)) return p.error();
+    if (!p.integer_member(*sp, "idle_ticks", "/spontaneous", raw.idle_ticks, kRequired)) return p.error();
+    if (!p.fixed_member(*sp, "chance_per_tick", "/spontaneous", raw.spontaneous_chance, kRequired)) {
+      return p.error();
+    }
   } else if (p.failed()) {
     return p.error();
   }
 
-  const Json* actions = p.member(doc, "actions", "", true);
+  const Json* actions = p.member(doc, "actions", "", kRequired);
   if (actions == nullptr) return p.error();
   if (!p.array(*actions, "/actions")) return p.error();
   if (actions->size() > kMaxActions) {
@@ -395,23 +239,6 @@ void write_canonical(BinaryWriter& w, const BehaviorModel& m) {
   }
 }
 
-// Reads a whole file into `out`; refuses files over the size cap.
-Status read_file(const std::string& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(path + ": cannot open the file (does it exist and is it readable?)");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) return fail(path + ": cannot read the file size");
-  if (static_cast<std::uint64_t>(size) > kMaxModelBytes) {
-    return fail(path + ": " + std::to_string(size) + " bytes, over the limit of " + std::to_string(kMaxModelBytes) +
-                " for a behavior model");
-  }
-  in.seekg(0, std::ios::beg);
-  out.resize(static_cast<std::size_t>(size));
-  if (size > 0 && !in.read(out.data(), size)) return fail(path + ": read error");
-  return {};
-}
-
 }  // namespace
 
 const Action& BehaviorModel::action(ActionId id) const {
@@ -445,16 +272,9 @@ std::optional<ActionId> BehaviorModel::action_for(const symbol::Symbol& s) const
 Expected<RawBehaviorModel> parse_behavior_model(std::string_view json_text, std::string_view source) {
   const std::string src(source);
   try {
-    if (json_text.size() > kMaxModelBytes) {
-      return fail(src + ": " + std::to_string(json_text.size()) + " bytes, over the limit of " +
-                  std::to_string(kMaxModelBytes) + " for a behavior model");
-    }
-    SyntaxCheck check;
-    if (!Json::sax_parse(json_text.begin(), json_text.end(), &check) || !check.error.empty()) {
-      return fail(src + ": " + (check.error.empty() ? std::string("not valid JSON") : check.error));
-    }
-    const Json doc = Json::parse(json_text.begin(), json_text.end(), nullptr, /*allow_exceptions=*/false);
-    if (doc.is_discarded()) return fail(src + ": not valid JSON");
+    if (Status s = json::check_size(src, json_text.size(), kMaxModelBytes, kFileKind); !s) return s.error();
+    Json doc;
+    if (const auto e = json::parse(json_text, kMaxJsonDepth, doc)) return fail(src + ": " + e->message);
     return parse_document(doc, source);
   } catch (const std::exception& e) {
     // Only allocation failure should get here; the edge of the module stops it.
@@ -465,12 +285,11 @@ Expected<RawBehaviorModel> parse_behavior_model(std::string_view json_text, std:
 Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
   const std::string& src = raw.source;
   auto err = [&src](const std::string& where, const std::string& what) {
-    return fail(src + ": " + (where.empty() ? "/" : where) + ": " + what);
+    return json::MessageStyle{}.error_at(src, where, what);
   };
 
   if (raw.version != kFormatVersion) {
-    return err("/version", "unsupported version " + std::to_string(raw.version) + " (this build reads version " +
-                               std::to_string(kFormatVersion) + ")");
+    return err("/version", json::unsupported_version(raw.version, kFormatVersion));
   }
 
   BehaviorModel m;
@@ -596,7 +415,7 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
       s.base_weight = ra.spontaneous_weight;
       for (std::size_t k = 0; k < ra.spontaneous_mental.size(); ++k) {
         const auto& [name, weight] = ra.spontaneous_mental[k];
-        const std::string mw = sw + "/mental/" + pointer_token(name);
+        const std::string mw = json::child(sw + "/mental", name);
         std::optional<std::size_t> index;
         for (std::size_t p = 0; p < m.mental_.size(); ++p) {
           if (m.mental_[p].name == name) index = p;
@@ -666,7 +485,7 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
 Expected<BehaviorModel> load_behavior_model(const std::string& path) {
   try {
     std::string text;
-    if (Status s = read_file(path, text); !s) return s.error();
+    if (Status s = json::read_file(path, kMaxModelBytes, kFileKind, text); !s) return s.error();
     auto raw = parse_behavior_model(text, path);
     if (!raw) return raw.error();
     return build(*raw);

@@ -125,6 +125,17 @@ std::optional<BodyPart> part_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+std::string to_string(PartMask parts) {
+  std::string out;
+  for (int i = 0; i < kBodyPartCount; ++i) {
+    const auto p = static_cast<BodyPart>(i);
+    if (!parts.contains(p)) continue;
+    if (!out.empty()) out += ", ";
+    out += part_name(p);
+  }
+  return out;
+}
+
 BodyPart part_of(Bone b) { return kBones[index(b)].part; }
 
 std::span<const Bone> bones_of(BodyPart p) { return part_table().bones[static_cast<int>(p)]; }

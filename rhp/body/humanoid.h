@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace rhp::body {
@@ -75,6 +76,8 @@ class PartMask {
 
 std::string_view part_name(BodyPart p);
 std::optional<BodyPart> part_from_name(std::string_view name);
+// The parts' names in part order, for messages: "left_arm, left_hand"; "" when empty.
+std::string to_string(PartMask parts);
 // The part a bone belongs to (every bone belongs to exactly one).
 BodyPart part_of(Bone b);
 // The bones of a part, in bone order.

@@ -3,24 +3,26 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <limits>
-#include <nlohmann/json.hpp>
 #include <utility>
 
 #include <glm/geometric.hpp>
 
+#include "rhp/json/json_reader.h"
+
 namespace rhp::motion {
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
+using json::kOptional;
+using json::kRequired;
 
 constexpr int kFormatVersion = 1;
 constexpr std::string_view kFormatName = "rhp.motion";
 // A humanoid motion model is some tens of kilobytes; the caps keep a hostile
 // file from costing more than a bounded parse.
 constexpr std::size_t kMaxModelBytes = 4 << 20;
-constexpr int kMaxJsonDepth = 16;
+constexpr std::string_view kFileKind = "motion model";  // as messages name it: "... for a motion model"
+constexpr std::size_t kMaxJsonDepth = 16;
 constexpr std::size_t kMaxBonesPerKey = body::kBoneCount;
 // A hold's first key must continue the outward's last, and its last key must
 // close the loop; a few degrees of authoring slack show as no visible pop.
@@ -30,170 +32,29 @@ constexpr float kRadToDeg = 57.2957795f;
 
 std::string in_quotes(std::string_view s) { return "\"" + std::string(s) + "\""; }
 
-// RFC 6901: '~' and '/' in a key are escaped so the location stays a pointer.
-std::string pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 std::string number_text(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
 
-std::string parts_text(body::PartMask parts) {
-  std::string out;
-  for (int i = 0; i < body::kBodyPartCount; ++i) {
-    const auto p = static_cast<body::BodyPart>(i);
-    if (!parts.contains(p)) continue;
-    if (!out.empty()) out += ", ";
-    out += body::part_name(p);
-  }
-  return out;
-}
-
 // --- parse -----------------------------------------------------------------
 
-// A first pass that only checks syntax and nesting depth, so the DOM parse
-// never sees a pathologically deep document and a syntax error gets the
-// library's message without an exception (the behavior model does the same).
-class SyntaxCheck final : public nlohmann::json_sax<Json> {
- public:
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
-  bool start_object(std::size_t) override { return enter(); }
-  bool key(string_t&) override { return true; }
-  bool end_object() override { return leave(); }
-  bool start_array(std::size_t) override { return enter(); }
-  bool end_array() override { return leave(); }
-  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
-    std::string what = ex.what();
-    // Drop the "[json.exception.parse_error.101] " prefix: it names the library, not the problem.
-    if (const auto p = what.find("] "); p != std::string::npos) what.erase(0, p + 2);
-    // Syntax errors say their line and column; others (a number overflow) get the byte.
-    if (what.find(" line ") == std::string::npos) what += " (at byte " + std::to_string(position) + ")";
-    error = what;
-    return false;
+// An array of exactly N numbers.
+template <std::size_t N>
+bool numbers(json::Reader& p, const Json& j, const std::string& where, std::array<double, N>& out) {
+  if (!j.is_array() || j.size() != N) {
+    return p.error_at(where, "must be an array of " + std::to_string(N) + " numbers");
   }
-
-  std::string error;
-
- private:
-  bool enter() {
-    if (++depth_ > kMaxJsonDepth) {
-      error = "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels";
-      return false;
-    }
-    return true;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!p.number(j[i], p.child(where, i), out[i])) return false;
   }
-  bool leave() {
-    --depth_;
-    return true;
-  }
-  int depth_ = 0;
-};
-
-// Checked access to the DOM: every getter tests the type first (nlohmann
-// throws on a wrong-type get), and the first problem is kept with its location.
-class Parser {
- public:
-  explicit Parser(std::string_view source) : source_(source) {}
-
-  bool failed() const { return !error_.empty(); }
-  Error error() const { return fail(error_); }
-
-  bool error_at(const std::string& where, const std::string& what) {
-    if (error_.empty()) error_ = std::string(source_) + ": " + (where.empty() ? "/" : where) + ": " + what;
-    return false;
-  }
-
-  bool object(const Json& j, const std::string& where) {
-    return j.is_object() ? true : error_at(where, "must be an object");
-  }
-  bool array(const Json& j, const std::string& where) {
-    return j.is_array() ? true : error_at(where, "must be an array");
-  }
-
-  // Refuses keys outside `known`: a misspelt key would otherwise be silently ignored.
-  bool only_keys(const Json& j, const std::string& where, std::initializer_list<std::string_view> known) {
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      if (std::find(known.begin(), known.end(), it.key()) == known.end()) {
-        return error_at(where + "/" + pointer_token(it.key()), "unknown key");
-      }
-    }
-    return true;
-  }
-
-  const Json* member(const Json& j, std::string_view key, const std::string& where, bool required) {
-    const auto it = j.find(key);
-    if (it == j.end()) {
-      if (required) error_at(where, "missing " + in_quotes(key));
-      return nullptr;
-    }
-    return &*it;
-  }
-
-  bool string(const Json& j, const std::string& where, std::string& out) {
-    if (!j.is_string()) return error_at(where, "must be a string");
-    out = j.get_ref<const std::string&>();
-    return true;
-  }
-
-  bool integer(const Json& j, const std::string& where, std::int64_t& out) {
-    if (j.is_number_unsigned()) {
-      const auto u = j.get<std::uint64_t>();
-      // Out-of-range values stay out of range; build() names the allowed range.
-      out = u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
-                ? std::numeric_limits<std::int64_t>::max()
-                : static_cast<std::int64_t>(u);
-      return true;
-    }
-    if (j.is_number_integer()) {
-      out = j.get<std::int64_t>();
-      return true;
-    }
-    return error_at(where, "must be an integer");
-  }
-
-  bool number(const Json& j, const std::string& where, double& out) {
-    if (!j.is_number()) return error_at(where, "must be a number");
-    out = j.get<double>();
-    return true;
-  }
-
-  // An array of exactly n numbers.
-  template <std::size_t N>
-  bool numbers(const Json& j, const std::string& where, std::array<double, N>& out) {
-    if (!j.is_array() || j.size() != N) return error_at(where, "must be an array of " + std::to_string(N) + " numbers");
-    for (std::size_t i = 0; i < N; ++i) {
-      if (!number(j[i], where + "/" + std::to_string(i), out[i])) return false;
-    }
-    return true;
-  }
-
- private:
-  std::string_view source_;
-  std::string error_;
-};
+  return true;
+}
 
 // A rotation is [x, y, z, w], {"axis": [x, y, z], "deg": a} or {"euler_deg": [x, y, z]}.
-bool parse_rotation(Parser& p, const Json& j, const std::string& where, std::array<double, 4>& out) {
-  if (j.is_array()) return p.numbers<4>(j, where, out);
+bool parse_rotation(json::Reader& p, const Json& j, const std::string& where, std::array<double, 4>& out) {
+  if (j.is_array()) return numbers<4>(p, j, where, out);
   if (!j.is_object()) {
     return p.error_at(where, "must be a quaternion [x, y, z, w], {\"axis\": [x, y, z], \"deg\": a} or "
                              "{\"euler_deg\": [x, y, z]}");
@@ -201,7 +62,7 @@ bool parse_rotation(Parser& p, const Json& j, const std::string& where, std::arr
   if (j.contains("euler_deg")) {
     if (!p.only_keys(j, where, {"euler_deg"})) return false;
     std::array<double, 3> e{};
-    if (!p.numbers<3>(j["euler_deg"], where + "/euler_deg", e)) return false;
+    if (!numbers<3>(p, j["euler_deg"], where + "/euler_deg", e)) return false;
     for (std::size_t i = 0; i < 3; ++i) {
       if (!std::isfinite(e[i]) || std::fabs(e[i]) > 3600.0) {
         return p.error_at(where + "/euler_deg/" + std::to_string(i), "angle must be finite, within +-3600 degrees");
@@ -213,12 +74,12 @@ bool parse_rotation(Parser& p, const Json& j, const std::string& where, std::arr
     return true;
   }
   if (!p.only_keys(j, where, {"axis", "deg"})) return false;
-  const Json* axis = p.member(j, "axis", where, true);
-  const Json* deg = p.member(j, "deg", where, true);
+  const Json* axis = p.member(j, "axis", where, kRequired);
+  const Json* deg = p.member(j, "deg", where, kRequired);
   if (axis == nullptr || deg == nullptr) return false;
   std::array<double, 3> a{};
   double d = 0.0;
-  if (!p.numbers<3>(*axis, where + "/axis", a) || !p.number(*deg, where + "/deg", d)) return false;
+  if (!numbers<3>(p, *axis, where + "/axis", a) || !p.number(*deg, where + "/deg", d)) return false;
   const double len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
   if (!std::isfinite(len) || len < 1e-9) return p.error_at(where + "/axis", "axis must be finite and non-zero");
   if (!std::isfinite(d) || std::fabs(d) > 3600.0) {
@@ -230,7 +91,7 @@ bool parse_rotation(Parser& p, const Json& j, const std::string& where, std::arr
   return true;
 }
 
-bool parse_bones(Parser& p, const Json& j, const std::string& where, std::vector<RawRotation>& out) {
+bool parse_bones(json::Reader& p, const Json& j, const std::string& where, std::vector<RawRotation>& out) {
   if (!p.object(j, where)) return false;
   if (j.size() > kMaxBonesPerKey) {
     return p.error_at(where, std::to_string(j.size()) + " bones, but a humanoid has only " +
@@ -239,7 +100,7 @@ bool parse_bones(Parser& p, const Json& j, const std::string& where, std::vector
   // nlohmann's object is a std::map: bones come out sorted by name.
   for (auto it = j.begin(); it != j.end(); ++it) {
     RawRotation r;
-    r.where = where + "/" + pointer_token(it.key());
+    r.where = p.child(where, it.key());
     r.bone = it.key();
     if (!parse_rotation(p, it.value(), r.where, r.xyzw)) return false;
     out.push_back(std::move(r));
@@ -247,7 +108,7 @@ bool parse_bones(Parser& p, const Json& j, const std::string& where, std::vector
   return true;
 }
 
-bool parse_timing(Parser& p, const Json& j, const std::string& where, std::array<double, 4>& out) {
+bool parse_timing(json::Reader& p, const Json& j, const std::string& where, std::array<double, 4>& out) {
   if (j.is_string()) {
     const std::string& name = j.get_ref<const std::string&>();
     struct Named {
@@ -266,20 +127,20 @@ bool parse_timing(Parser& p, const Json& j, const std::string& where, std::array
     return p.error_at(where, "unknown timing " + in_quotes(name) +
                                  " (linear, ease, ease-in, ease-out, ease-in-out, or [x1, y1, x2, y2])");
   }
-  return p.numbers<4>(j, where, out);
+  return numbers<4>(p, j, where, out);
 }
 
-bool parse_motion(Parser& p, const Json& j, const std::string& where, RawMotionModel::RawMotion& m) {
+bool parse_motion(json::Reader& p, const Json& j, const std::string& where, RawMotionModel::RawMotion& m) {
   m.where = where;
   m.present = true;
   if (!p.object(j, where) || !p.only_keys(j, where, {"frames", "timing", "keys"})) return false;
-  const Json* frames = p.member(j, "frames", where, true);
+  const Json* frames = p.member(j, "frames", where, kRequired);
   if (frames == nullptr || !p.integer(*frames, where + "/frames", m.frames)) return false;
   m.timing_where = where + "/timing";
-  if (const Json* t = p.member(j, "timing", where, false)) {
+  if (const Json* t = p.member(j, "timing", where, kOptional)) {
     if (!parse_timing(p, *t, m.timing_where, m.timing)) return false;
   }
-  const Json* keys = p.member(j, "keys", where, true);
+  const Json* keys = p.member(j, "keys", where, kRequired);
   if (keys == nullptr || !p.array(*keys, where + "/keys")) return false;
   if (keys->size() > kMaxKeysPerMotion) {
     return p.error_at(where + "/keys", std::to_string(keys->size()) + " keys, over the limit of " +
@@ -290,9 +151,9 @@ bool parse_motion(Parser& p, const Json& j, const std::string& where, RawMotionM
     RawMotionModel::RawKey key;
     key.where = where + "/keys/" + std::to_string(i);
     if (!p.object(k, key.where) || !p.only_keys(k, key.where, {"frame", "bones"})) return false;
-    const Json* frame = p.member(k, "frame", key.where, true);
+    const Json* frame = p.member(k, "frame", key.where, kRequired);
     if (frame == nullptr || !p.integer(*frame, key.where + "/frame", key.frame)) return false;
-    if (const Json* bones = p.member(k, "bones", key.where, false)) {
+    if (const Json* bones = p.member(k, "bones", key.where, kOptional)) {
       if (!parse_bones(p, *bones, key.where + "/bones", key.bones)) return false;
     }
     m.keys.push_back(std::move(key));
@@ -300,49 +161,44 @@ bool parse_motion(Parser& p, const Json& j, const std::string& where, RawMotionM
   return !p.failed();
 }
 
-bool parse_aim(Parser& p, const Json& j, const std::string& where, RawMotionModel::RawAim& a) {
+bool parse_aim(json::Reader& p, const Json& j, const std::string& where, RawMotionModel::RawAim& a) {
   a.where = where;
   if (!p.object(j, where) || !p.only_keys(j, where, {"point", "look"})) return false;
   if (j.size() != 1) return p.error_at(where, "must have exactly one of \"point\" or \"look\"");
-  auto str = [&](const Json& o, std::string_view key, const std::string& w, std::string& out, bool required) {
-    const Json* m = p.member(o, key, w, required);
-    return m == nullptr ? !p.failed() : p.string(*m, w + "/" + std::string(key), out);
-  };
-  if (const Json* pt = p.member(j, "point", where, false)) {
+  if (const Json* pt = p.member(j, "point", where, kOptional)) {
     const std::string w = where + "/point";
     a.kind = "point";
     if (!p.object(*pt, w) || !p.only_keys(*pt, w, {"bone", "elbow", "tip"})) return false;
-    return str(*pt, "bone", w, a.bone, true) && str(*pt, "elbow", w, a.elbow, false) &&
-           str(*pt, "tip", w, a.tip, true);
+    return p.string_member(*pt, "bone", w, a.bone, kRequired) &&
+           p.string_member(*pt, "elbow", w, a.elbow, kOptional) &&
+           p.string_member(*pt, "tip", w, a.tip, kRequired);
   }
   const Json& look = j["look"];
   const std::string w = where + "/look";
   a.kind = "look";
   if (!p.object(look, w) || !p.only_keys(look, w, {"neck", "head", "neck_share"})) return false;
-  if (!str(look, "neck", w, a.neck, false) || !str(look, "head", w, a.head, true)) return false;
-  if (const Json* s = p.member(look, "neck_share", w, false)) {
-    if (!p.number(*s, w + "/neck_share", a.neck_share)) return false;
-  }
-  return true;
+  return p.string_member(look, "neck", w, a.neck, kOptional) &&
+         p.string_member(look, "head", w, a.head, kRequired) &&
+         p.number_member(look, "neck_share", w, a.neck_share, kOptional);
 }
 
-bool parse_action(Parser& p, const Json& j, const std::string& where, RawMotionModel::RawAction& a) {
+bool parse_action(json::Reader& p, const Json& j, const std::string& where, RawMotionModel::RawAction& a) {
   a.where = where;
   if (!p.object(j, where) || !p.only_keys(j, where, {"outward", "homeward", "hold", "aim"})) return false;
-  if (const Json* m = p.member(j, "outward", where, true)) {
+  if (const Json* m = p.member(j, "outward", where, kRequired)) {
     if (!parse_motion(p, *m, where + "/outward", a.outward)) return false;
   } else {
     return false;
   }
-  if (const Json* m = p.member(j, "homeward", where, true)) {
+  if (const Json* m = p.member(j, "homeward", where, kRequired)) {
     if (!parse_motion(p, *m, where + "/homeward", a.homeward)) return false;
   } else {
     return false;
   }
-  if (const Json* m = p.member(j, "hold", where, false)) {
+  if (const Json* m = p.member(j, "hold", where, kOptional)) {
     if (!parse_motion(p, *m, where + "/hold", a.hold)) return false;
   }
-  if (const Json* m = p.member(j, "aim", where, false)) {
+  if (const Json* m = p.member(j, "aim", where, kOptional)) {
     a.aim.emplace();
     if (!parse_aim(p, *m, where + "/aim", *a.aim)) return false;
   }
@@ -350,7 +206,7 @@ bool parse_action(Parser& p, const Json& j, const std::string& where, RawMotionM
 }
 
 Expected<RawMotionModel> parse_document(const Json& doc, std::string_view source) {
-  Parser p(source);
+  json::Reader p(source);
   RawMotionModel raw;
   raw.source = std::string(source);
   if (!p.object(doc, "")) return p.error();
@@ -358,27 +214,15 @@ Expected<RawMotionModel> parse_document(const Json& doc, std::string_view source
     return p.error();
   }
 
-  std::string format;
-  const Json* f = p.member(doc, "format", "", true);
-  if (f == nullptr || !p.string(*f, "/format", format)) return p.error();
-  if (format != kFormatName) {
-    p.error_at("/format", "unknown format " + in_quotes(format) + " (expected " + in_quotes(kFormatName) + ")");
-    return p.error();
-  }
-  const Json* v = p.member(doc, "version", "", true);
-  if (v == nullptr || !p.integer(*v, "/version", raw.version)) return p.error();
-  // Checked here as well as in build(): another version may be shaped differently,
-  // and "unsupported version" says more than the first unknown key would.
-  if (raw.version != kFormatVersion) {
-    p.error_at("/version", "unsupported version " + std::to_string(raw.version) + " (this build reads version " +
-                               std::to_string(kFormatVersion) + ")");
-    return p.error();
-  }
+  // The version is checked here as well as in build(): another version may be
+  // shaped differently, and "unsupported version" says more than the first
+  // unknown key would.
+  if (!p.format_and_version(doc, kFormatName, kFormatVersion, raw.version)) return p.error();
 
-  if (const Json* n = p.member(doc, "neutral", "", false)) {
+  if (const Json* n = p.member(doc, "neutral", "", kOptional)) {
     if (!parse_bones(p, *n, "/neutral", raw.neutral)) return p.error();
   }
-  if (const Json* mt = p.member(doc, "mental_timing", "", false)) {
+  if (const Json* mt = p.member(doc, "mental_timing", "", kOptional)) {
     if (!p.object(*mt, "/mental_timing")) return p.error();
     if (mt->size() > behavior::kMaxMentalParameters) {
       p.error_at("/mental_timing", std::to_string(mt->size()) + " parameters, over the limit of " +
@@ -387,17 +231,17 @@ Expected<RawMotionModel> parse_document(const Json& doc, std::string_view source
     }
     for (auto it = mt->begin(); it != mt->end(); ++it) {
       RawMotionModel::RawMentalTiming t;
-      t.where = "/mental_timing/" + pointer_token(it.key());
+      t.where = p.child("/mental_timing", it.key());
       t.parameter = it.key();
-      if (!p.numbers<4>(it.value(), t.where, t.offset)) return p.error();
+      if (!numbers<4>(p, it.value(), t.where, t.offset)) return p.error();
       raw.mental_timing.push_back(std::move(t));
     }
   }
   raw.fusion_timing_where = "/fusion_timing";
-  if (const Json* ft = p.member(doc, "fusion_timing", "", false)) {
+  if (const Json* ft = p.member(doc, "fusion_timing", "", kOptional)) {
     if (!parse_timing(p, *ft, raw.fusion_timing_where, raw.fusion_timing)) return p.error();
   }
-  const Json* actions = p.member(doc, "actions", "", true);
+  const Json* actions = p.member(doc, "actions", "", kRequired);
   if (actions == nullptr || !p.object(*actions, "/actions")) return p.error();
   if (actions->size() > behavior::kMaxActions) {
     p.error_at("/actions", std::to_string(actions->size()) + " actions, over the limit of " +
@@ -407,27 +251,10 @@ Expected<RawMotionModel> parse_document(const Json& doc, std::string_view source
   for (auto it = actions->begin(); it != actions->end(); ++it) {
     RawMotionModel::RawAction a;
     a.name = it.key();
-    if (!parse_action(p, it.value(), "/actions/" + pointer_token(it.key()), a)) return p.error();
+    if (!parse_action(p, it.value(), p.child("/actions", it.key()), a)) return p.error();
     raw.actions.push_back(std::move(a));
   }
   return raw;
-}
-
-// Reads a whole file into `out`; refuses files over the size cap.
-Status read_file(const std::string& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(path + ": cannot open the file (does it exist and is it readable?)");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) return fail(path + ": cannot read the file size");
-  if (static_cast<std::uint64_t>(size) > kMaxModelBytes) {
-    return fail(path + ": " + std::to_string(size) + " bytes, over the limit of " + std::to_string(kMaxModelBytes) +
-                " for a motion model");
-  }
-  in.seekg(0, std::ios::beg);
-  out.resize(static_cast<std::size_t>(size));
-  if (size > 0 && !in.read(out.data(), size)) return fail(path + ": read error");
-  return {};
 }
 
 }  // namespace
@@ -483,8 +310,7 @@ class MotionModelBuilder {
     m.source_ = raw_.source;
     m.behavior_checksum_ = behavior_.checksum();
     if (raw_.version != kFormatVersion) {
-      return err("/version", "unsupported version " + std::to_string(raw_.version) + " (this build reads version " +
-                                 std::to_string(kFormatVersion) + ")");
+      return err("/version", json::unsupported_version(raw_.version, kFormatVersion));
     }
 
     // Neutral posture.
@@ -553,7 +379,7 @@ class MotionModelBuilder {
 
  private:
   Error err(const std::string& where, const std::string& what) {
-    error_ = fail(raw_.source + ": " + (where.empty() ? "/" : where) + ": " + what);
+    error_ = json::MessageStyle{}.error_at(raw_.source, where, what);
     return error_;
   }
   bool err_false(const std::string& where, const std::string& what) {
@@ -766,7 +592,7 @@ class MotionModelBuilder {
         if ((allowed & body::bone_bit(*bone)) == 0) {
           return err_false(r.where, "bone " + in_quotes(r.bone) + " (" + std::string(body::part_name(body::part_of(*bone))) +
                                         ") is not in the parts of action " + in_quotes(action.name) + " (" +
-                                        parts_text(action.parts) + ")");
+                                        body::to_string(action.parts) + ")");
         }
         glm::quat q;
         if (!rotation(r, q)) return false;
@@ -834,16 +660,14 @@ class MotionModelBuilder {
 Expected<RawMotionModel> parse_motion_model(std::string_view json_text, std::string_view source) {
   const std::string src(source);
   try {
-    if (json_text.size() > kMaxModelBytes) {
-      return fail(src + ": " + std::to_string(json_text.size()) + " bytes, over the limit of " +
-                  std::to_string(kMaxModelBytes) + " for a motion model");
+    if (Status s = json::check_size(src, json_text.size(), kMaxModelBytes, kFileKind); !s) return s.error();
+    Json doc;
+    if (const auto e = json::parse(json_text, kMaxJsonDepth, doc)) {
+      // Syntax errors say their line and column; a refused value (a number
+      // overflow) says only what it was, so it gets the byte.
+      const bool at_byte = e->kind == json::SyntaxError::Kind::out_of_range;
+      return fail(src + ": " + e->message + (at_byte ? " (at byte " + std::to_string(e->byte) + ")" : ""));
     }
-    SyntaxCheck check;
-    if (!Json::sax_parse(json_text.begin(), json_text.end(), &check) || !check.error.empty()) {
-      return fail(src + ": " + (check.error.empty() ? std::string("not valid JSON") : check.error));
-    }
-    const Json doc = Json::parse(json_text.begin(), json_text.end(), nullptr, /*allow_exceptions=*/false);
-    if (doc.is_discarded()) return fail(src + ": not valid JSON");
     return parse_document(doc, source);
   } catch (const std::exception& e) {
     // Only allocation failure should get here; the edge of the module stops it.
@@ -869,7 +693,7 @@ Expected<MotionModel> motion_model_from_text(std::string_view json_text, std::st
 Expected<MotionModel> load_motion_model(const std::string& path, const behavior::BehaviorModel& behavior) {
   std::string text;
   try {
-    if (Status s = read_file(path, text); !s) return s.error();
+    if (Status s = json::read_file(path, kMaxModelBytes, kFileKind, text); !s) return s.error();
   } catch (const std::exception& e) {
     return fail(path + ": cannot read the motion model: " + e.what());
   }

@@ -1,4 +1,4 @@
 rhp_module(symbol DETERMINISTIC
   SOURCES symbol.cpp codec.cpp transfer_rules.cpp
   DEPS rhp::body rhp::core
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS rhp::json)

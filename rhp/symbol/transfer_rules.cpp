@@ -8,51 +8,23 @@
 #include <set>
 #include <system_error>
 
-#include <nlohmann/json.hpp>
+#include "rhp/json/json_reader.h"
 
 namespace rhp::symbol {
 namespace {
 
-using json = nlohmann::json;
+using json::Json;
+using json::kRequired;
 
 constexpr std::array<std::string_view, kParameterCount> kParameterNames = {
     "participant", "direction", "yaw", "pitch", "position", "velocity"};
 
 // Messages quote names from the file; a pathological name is shortened so the
 // message stays readable, and invalid UTF-8 (possible from a hand-built Raw) is
-// replaced rather than thrown on.
+// replaced rather than thrown on. The root is "(root)", and an unknown key is
+// named at its object.
 constexpr std::size_t kMaxQuotedLength = 64;
-
-std::string quote_name(std::string_view s) {
-  std::string text(s.substr(0, kMaxQuotedLength));
-  std::string out = json(text).dump(-1, ' ', false, json::error_handler_t::replace);
-  if (s.size() > kMaxQuotedLength) out.insert(out.size() - 1, "...");
-  return out;
-}
-
-// One reference token of a JSON pointer (RFC 6901: ~ and / escaped).
-std::string pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key.substr(0, kMaxQuotedLength)) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  if (key.size() > kMaxQuotedLength) out += "...";
-  return out;
-}
-
-std::string child(const std::string& where, std::string_view key) { return where + "/" + pointer_token(key); }
-std::string child(const std::string& where, std::size_t i) { return where + "/" + std::to_string(i); }
-std::string at(const std::string& where) { return where.empty() ? "(root)" : where; }
-
-Error error_at(std::string_view source, const std::string& where, const std::string& what) {
-  return fail(std::string(source) + ": " + at(where) + ": " + what);
-}
+constexpr json::MessageStyle kStyle{"(root)", kMaxQuotedLength, json::UnknownKeyAt::object, json::Quoting::json};
 
 // The parts a parameter's receiver synthesises motion for. Sending the
 // parameter while such a part travels raw would have two sources drive one
@@ -63,17 +35,6 @@ body::PartMask synthesised_parts(Label l, Parameter p) {
     return body::PartMask{body::BodyPart::left_leg, body::BodyPart::right_leg};
   }
   return {};
-}
-
-std::string part_list(body::PartMask parts) {
-  std::string out;
-  for (int i = 0; i < body::kBodyPartCount; ++i) {
-    const auto p = static_cast<body::BodyPart>(i);
-    if (!parts.contains(p)) continue;
-    if (!out.empty()) out += ", ";
-    out += body::part_name(p);
-  }
-  return out;
 }
 
 std::string parameter_list(Label l) {
@@ -101,27 +62,27 @@ bool valid_situation_name(std::string_view name) {
 // of every open object and remembers the first duplicate with its pointer.
 class DuplicateKeyFinder {
  public:
-  bool on_event(json::parse_event_t event, const json& parsed) {
+  bool on_event(Json::parse_event_t event, const Json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start:
+      case Json::parse_event_t::object_start:
         frames_.emplace_back();
         break;
-      case json::parse_event_t::array_start:
+      case Json::parse_event_t::array_start:
         frames_.emplace_back();
         frames_.back().array = true;
         break;
-      case json::parse_event_t::key: {
+      case Json::parse_event_t::key: {
         Frame& top = frames_.back();
         const auto& key = parsed.get_ref<const std::string&>();
-        if (!top.keys.insert(key).second && !found_) found_ = pointer() + ": duplicate key " + quote_name(key);
+        if (!top.keys.insert(key).second && !found_) found_ = pointer() + ": duplicate key " + kStyle.quote(key);
         top.key = key;
         break;
       }
-      case json::parse_event_t::value:
+      case Json::parse_event_t::value:
         element_done();
         break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
         frames_.pop_back();
         element_done();
         break;
@@ -145,9 +106,9 @@ class DuplicateKeyFinder {
   std::string pointer() const {
     std::string out;
     for (std::size_t i = 0; i + 1 < frames_.size(); ++i) {
-      out = frames_[i].array ? child(out, frames_[i].index) : child(out, frames_[i].key);
+      out = frames_[i].array ? kStyle.child(out, frames_[i].index) : kStyle.child(out, frames_[i].key);
     }
-    return at(out);
+    return kStyle.place(out);
   }
   std::vector<Frame> frames_;
   std::optional<std::string> found_;
@@ -155,110 +116,86 @@ class DuplicateKeyFinder {
 
 class RawParser {
  public:
-  explicit RawParser(std::string_view source) : source_(source) {}
+  explicit RawParser(std::string_view source) : source_(source), p_(source, kStyle) {}
 
-  Expected<RawTransferRules> parse(const json& root) {
+  Expected<RawTransferRules> parse(const Json& root) {
     RawTransferRules raw;
     raw.source = std::string(source_);
-    if (!object(root, "", {"version", "situations", "description"})) return take();
-    if (!require(root, "", "version") || !require(root, "", "situations")) return take();
-    if (!integer(root["version"], "/version", raw.version)) return take();
-    if (root.contains("description") && !string(root["description"], "/description", nullptr)) return take();
-    const json& situations = root["situations"];
-    if (!situations.is_array()) return fail_at("/situations", "must be an array");
+    if (!object(root, "", {"version", "situations", "description"})) return p_.error();
+    // Both required members are looked for before either is read, so a file
+    // missing one hears of that first.
+    const Json* version = p_.member(root, "version", "", kRequired);
+    if (version == nullptr || p_.member(root, "situations", "", kRequired) == nullptr) return p_.error();
+    if (!p_.integer(*version, "/version", raw.version)) return p_.error();
+    if (!description(root, "")) return p_.error();
+    const Json& situations = root["situations"];
+    if (!p_.array(situations, "/situations")) return p_.error();
     // Checked before reading, so a huge list is not copied first.
     if (situations.size() > kMaxSituations) {
-      return fail_at("/situations", std::to_string(situations.size()) + " situations, the limit is " +
-                                         std::to_string(kMaxSituations));
+      p_.error_at("/situations", std::to_string(situations.size()) + " situations, the limit is " +
+                                     std::to_string(kMaxSituations));
+      return p_.error();
     }
     for (std::size_t i = 0; i < situations.size(); ++i) {
       RawTransferRules::RawSituation s;
-      if (!situation(situations[i], child("/situations", i), s)) return take();
+      if (!situation(situations[i], kStyle.child("/situations", i), s)) return p_.error();
       raw.situations.push_back(std::move(s));
     }
     return raw;
   }
 
  private:
-  bool situation(const json& j, const std::string& where, RawTransferRules::RawSituation& out) {
+  bool situation(const Json& j, const std::string& where, RawTransferRules::RawSituation& out) {
     out.where = where;
     if (!object(j, where, {"name", "description", "symbols", "raw"})) return false;
-    if (!require(j, where, "name") || !require(j, where, "symbols")) return false;
-    if (!string(j["name"], child(where, "name"), &out.name)) return false;
-    if (j.contains("description") && !string(j["description"], child(where, "description"), nullptr)) return false;
-    const std::string symbols_at = child(where, "symbols");
-    const json& symbols = j["symbols"];
-    if (!symbols.is_object()) return error(symbols_at, "must be an object (symbol label -> parameters sent)");
+    const Json* name = p_.member(j, "name", where, kRequired);
+    if (name == nullptr || p_.member(j, "symbols", where, kRequired) == nullptr) return false;
+    if (!p_.string(*name, kStyle.child(where, "name"), out.name)) return false;
+    if (!description(j, where)) return false;
+    const std::string symbols_at = kStyle.child(where, "symbols");
+    const Json& symbols = j["symbols"];
+    if (!symbols.is_object()) return p_.error_at(symbols_at, "must be an object (symbol label -> parameters sent)");
     for (const auto& [label, params] : symbols.items()) {
       RawTransferRules::RawSymbolRule rule;
       rule.label = label;
-      if (!strings(params, child(symbols_at, label), rule.parameters)) return false;
+      if (!strings(params, kStyle.child(symbols_at, label), rule.parameters)) return false;
       out.symbols.push_back(std::move(rule));
     }
     if (j.contains("raw")) {
-      const std::string raw_at = child(where, "raw");
-      const json& raw = j["raw"];
+      const std::string raw_at = kStyle.child(where, "raw");
+      const Json& raw = j["raw"];
       if (!object(raw, raw_at, {"parts", "rate_divisor"})) return false;
-      if (!require(raw, raw_at, "parts")) return false;
-      if (!strings(raw["parts"], child(raw_at, "parts"), out.raw_parts)) return false;
-      if (raw.contains("rate_divisor") &&
-          !integer(raw["rate_divisor"], child(raw_at, "rate_divisor"), out.raw_rate_divisor)) {
-        return false;
-      }
+      const Json* parts = p_.member(raw, "parts", raw_at, kRequired);
+      if (parts == nullptr || !strings(*parts, kStyle.child(raw_at, "parts"), out.raw_parts)) return false;
+      if (!p_.integer_member(raw, "rate_divisor", raw_at, out.raw_rate_divisor, json::kOptional)) return false;
       // Said here, where the shape is known: an empty "raw" is a file mistake.
       if (out.raw_parts.empty()) {
-        return error(child(raw_at, "parts"), "is empty; leave out \"raw\" when no part travels raw");
+        return p_.error_at(kStyle.child(raw_at, "parts"), "is empty; leave out \"raw\" when no part travels raw");
       }
     }
     return true;
   }
 
-  bool object(const json& j, const std::string& where, std::initializer_list<std::string_view> keys) {
-    if (!j.is_object()) return error(where, "must be an object");
-    for (const auto& [key, value] : j.items()) {
-      if (std::find(keys.begin(), keys.end(), key) == keys.end()) return error(where, "unknown key " + quote_name(key));
-    }
-    return true;
+  // An object with no key outside `keys`.
+  bool object(const Json& j, const std::string& where, std::initializer_list<std::string_view> keys) {
+    return p_.object(j, where) && p_.only_keys(j, where, keys);
   }
-  bool require(const json& j, const std::string& where, const char* key) {
-    if (!j.contains(key)) return error(where, "missing " + quote_name(key));
-    return true;
+  // "description" is for people: any string, never read.
+  bool description(const Json& j, const std::string& where) {
+    std::string ignored;
+    return p_.string_member(j, "description", where, ignored, json::kOptional);
   }
-  bool string(const json& j, const std::string& where, std::string* out) {
-    if (!j.is_string()) return error(where, "must be a string");
-    if (out != nullptr) *out = j.get<std::string>();
-    return true;
-  }
-  bool strings(const json& j, const std::string& where, std::vector<std::string>& out) {
-    if (!j.is_array()) return error(where, "must be an array of strings");
+  bool strings(const Json& j, const std::string& where, std::vector<std::string>& out) {
+    if (!j.is_array()) return p_.error_at(where, "must be an array of strings");
     for (std::size_t i = 0; i < j.size(); ++i) {
       std::string s;
-      if (!string(j[i], child(where, i), &s)) return false;
+      if (!p_.string(j[i], kStyle.child(where, i), s)) return false;
       out.push_back(std::move(s));
     }
     return true;
   }
-  bool integer(const json& j, const std::string& where, std::int64_t& out) {
-    if (!j.is_number_integer()) return error(where, "must be an integer");
-    // Unsigned values past int64 are out of every range anyway; clamp, do not wrap.
-    out = j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)
-              ? INT64_MAX
-              : j.get<std::int64_t>();
-    return true;
-  }
-
-  bool error(const std::string& where, const std::string& what) {
-    error_ = error_at(source_, where, what);
-    return false;
-  }
-  Error fail_at(const std::string& where, const std::string& what) {
-    error(where, what);
-    return take();
-  }
-  Error take() { return std::move(error_); }
-
   std::string_view source_;
-  Error error_;
+  json::Reader p_;
 };
 
 }  // namespace
@@ -270,76 +207,74 @@ class TransferRulesBuilder {
   static Expected<TransferRules> build(const RawTransferRules& raw) {
     const std::string& src = raw.source;
     if (raw.version != kTransferRulesVersion) {
-      return error_at(src, "/version", "unsupported version " + std::to_string(raw.version) +
-                                           " (this build reads version " + std::to_string(kTransferRulesVersion) +
-                                           ")");
+      return kStyle.error_at(src, "/version", json::unsupported_version(raw.version, kTransferRulesVersion));
     }
     if (raw.situations.size() > kMaxSituations) {
-      return error_at(src, "/situations", std::to_string(raw.situations.size()) +
+      return kStyle.error_at(src, "/situations", std::to_string(raw.situations.size()) +
                                               " situations, the limit is " + std::to_string(kMaxSituations));
     }
     TransferRules rules;
     rules.source_ = src;
     for (std::size_t i = 0; i < raw.situations.size(); ++i) {
       const auto& rs = raw.situations[i];
-      const std::string where = rs.where.empty() ? child("/situations", i) : rs.where;
+      const std::string where = rs.where.empty() ? kStyle.child("/situations", i) : rs.where;
       Situation s;
       if (!valid_situation_name(rs.name)) {
-        return error_at(src, child(where, "name"),
-                        "situation name " + quote_name(rs.name) + " must be 1.." +
+        return kStyle.error_at(src, kStyle.child(where, "name"),
+                        "situation name " + kStyle.quote(rs.name) + " must be 1.." +
                             std::to_string(kMaxSituationNameLength) + " characters of a-z, 0-9 and _");
       }
       for (std::size_t k = 0; k < i; ++k) {
         if (raw.situations[k].name == rs.name) {
-          const auto& first = raw.situations[k].where.empty() ? child("/situations", k) : raw.situations[k].where;
-          return error_at(src, child(where, "name"),
-                          "duplicate situation " + quote_name(rs.name) + " (first at " + first + ")");
+          const auto& first = raw.situations[k].where.empty() ? kStyle.child("/situations", k) : raw.situations[k].where;
+          return kStyle.error_at(src, kStyle.child(where, "name"),
+                          "duplicate situation " + kStyle.quote(rs.name) + " (first at " + first + ")");
         }
       }
       s.name_ = rs.name;
 
       for (std::size_t k = 0; k < rs.raw_parts.size(); ++k) {
-        const std::string part_at = child(child(child(where, "raw"), "parts"), k);
+        const std::string part_at = kStyle.child(kStyle.child(kStyle.child(where, "raw"), "parts"), k);
         const auto part = body::part_from_name(rs.raw_parts[k]);
         if (!part) {
-          return error_at(src, part_at, "unknown body part " + quote_name(rs.raw_parts[k]) + " (body parts: " +
-                                            part_list(body::PartMask::all()) + ")");
+          return kStyle.error_at(src, part_at, "unknown body part " + kStyle.quote(rs.raw_parts[k]) + " (body parts: " +
+                                            body::to_string(body::PartMask::all()) + ")");
         }
         if (s.raw_parts_.contains(*part)) {
-          return error_at(src, part_at, "body part " + quote_name(rs.raw_parts[k]) + " listed twice");
+          return kStyle.error_at(src, part_at, "body part " + kStyle.quote(rs.raw_parts[k]) + " listed twice");
         }
         s.raw_parts_ = s.raw_parts_ | body::PartMask{*part};
       }
       if (rs.raw_rate_divisor < 1 || rs.raw_rate_divisor > kMaxRawRateDivisor) {
-        return error_at(src, child(child(where, "raw"), "rate_divisor"),
+        return kStyle.error_at(src, kStyle.child(kStyle.child(where, "raw"), "rate_divisor"),
                         std::to_string(rs.raw_rate_divisor) + " is outside 1.." + std::to_string(kMaxRawRateDivisor));
       }
       // Without raw parts the divisor means nothing; keep the canonical form unique.
       s.raw_rate_divisor_ = s.raw_parts_.empty() ? 1 : static_cast<int>(rs.raw_rate_divisor);
 
-      const std::string symbols_at = child(where, "symbols");
+      const std::string symbols_at = kStyle.child(where, "symbols");
       for (const auto& rule : rs.symbols) {
-        const std::string label_at = child(symbols_at, rule.label);
+        const std::string label_at = kStyle.child(symbols_at, rule.label);
         const auto label = label_from_name(rule.label);
-        if (!label) return error_at(src, symbols_at, "unknown symbol label " + quote_name(rule.label));
-        if (s.sends(*label)) return error_at(src, symbols_at, "symbol label " + quote_name(rule.label) + " listed twice");
+        if (!label) return kStyle.error_at(src, symbols_at, "unknown symbol label " + kStyle.quote(rule.label));
+        if (s.sends(*label)) return kStyle.error_at(src, symbols_at, "symbol label " + kStyle.quote(rule.label) + " listed twice");
         s.sent_labels_ = static_cast<std::uint8_t>(s.sent_labels_ | Situation::label_bit(*label));
         ParameterMask mask = 0;
         for (std::size_t k = 0; k < rule.parameters.size(); ++k) {
-          const std::string param_at = child(label_at, k);
+          const std::string param_at = kStyle.child(label_at, k);
           const auto param = parameter_from_name(rule.parameters[k]);
           if (!param || !has_parameter(*label, *param)) {
-            return error_at(src, param_at, "unknown parameter " + quote_name(rule.parameters[k]) + " for " +
+            return kStyle.error_at(src, param_at, "unknown parameter " + kStyle.quote(rule.parameters[k]) + " for " +
                                                rule.label + " (" + rule.label + " has: " + parameter_list(*label) +
                                                ")");
           }
           if ((mask & parameter_bit(*param)) != 0) {
-            return error_at(src, param_at, "parameter " + quote_name(rule.parameters[k]) + " listed twice");
+            return kStyle.error_at(src, param_at, "parameter " + kStyle.quote(rule.parameters[k]) + " listed twice");
           }
           const body::PartMask clash = synthesised_parts(*label, *param) & s.raw_parts_;
           if (!clash.empty()) {
-            return error_at(src, param_at,
-                            rule.label + " " + quote_name(rule.parameters[k]) + " synthesises " + part_list(clash) +
+            return kStyle.error_at(src, param_at,
+                            rule.label + " " + kStyle.quote(rule.parameters[k]) + " synthesises " + body::to_string(clash) +
                                 ", which this situation sends raw; withhold it or send those parts as symbols");
           }
           mask = static_cast<ParameterMask>(mask | parameter_bit(*param));
@@ -449,19 +384,25 @@ void TransferRules::write_canonical(BinaryWriter& w) const {
 }
 
 Expected<RawTransferRules> parse_transfer_rules(std::string_view json_text, std::string_view source) {
-  // nlohmann throws; nothing of it leaves this function.
+  // Only allocation can throw here; nothing of it leaves this function.
   try {
     DuplicateKeyFinder duplicates;
-    const json root = json::parse(
-        json_text.begin(), json_text.end(),
-        [&](int, json::parse_event_t event, json& parsed) { return duplicates.on_event(event, parsed); });
+    Json root;
+    // No depth cap, as before: a rules file's values are at most five deep, so
+    // the reader refuses any deeper document, and nlohmann parses and frees
+    // documents without recursion.
+    const auto e = json::parse(json_text, json::kUnlimitedDepth, root,
+                               [&](int, Json::parse_event_t event, Json& parsed) {
+                                 return duplicates.on_event(event, parsed);
+                               });
+    if (e && e->kind == json::SyntaxError::Kind::out_of_range) {
+      // A value the library refuses (a number overflow) has always been
+      // reported in the library's full words.
+      return fail(std::string(source) + ": cannot read the transfer rules: " + e->library_text);
+    }
+    if (e) return fail(std::string(source) + ": invalid JSON: " + e->message);
     if (duplicates.found()) return fail(std::string(source) + ": " + *duplicates.found());
     return RawParser(source).parse(root);
-  } catch (const json::parse_error& e) {
-    // e.what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."; keep from "parse error".
-    std::string_view what = e.what();
-    if (const auto pos = what.find("] "); pos != std::string_view::npos) what.remove_prefix(pos + 2);
-    return fail(std::string(source) + ": invalid JSON: " + std::string(what));
   } catch (const std::exception& e) {
     return fail(std::string(source) + ": cannot read the transfer rules: " + e.what());
   }
@@ -493,17 +434,17 @@ Expected<TransferRules> load_transfer_rules(const std::string& path) {
 }
 
 std::string to_json(const TransferRules& rules) {
-  json root = json::object();
+  Json root = Json::object();
   root["version"] = kTransferRulesVersion;
-  json situations = json::array();
+  Json situations = Json::array();
   for (const Situation& s : rules.situations()) {
-    json j = json::object();
+    Json j = Json::object();
     j["name"] = s.name();
-    json symbols = json::object();
+    Json symbols = Json::object();
     for (int l = 0; l < kLabelCount; ++l) {
       const auto label = static_cast<Label>(l);
       if (!s.sends(label)) continue;
-      json params = json::array();
+      Json params = Json::array();
       for (int p = 0; p < kParameterCount; ++p) {
         if (s.sends(label, static_cast<Parameter>(p))) params.push_back(parameter_name(static_cast<Parameter>(p)));
       }
@@ -511,7 +452,7 @@ std::string to_json(const TransferRules& rules) {
     }
     j["symbols"] = std::move(symbols);
     if (!s.raw_parts().empty()) {
-      json parts = json::array();
+      Json parts = Json::array();
       for (int p = 0; p < body::kBodyPartCount; ++p) {
         const auto part = static_cast<body::BodyPart>(p);
         if (s.raw_parts().contains(part)) parts.push_back(body::part_name(part));

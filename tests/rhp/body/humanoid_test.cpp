@@ -64,6 +64,15 @@ TEST(PartMask, SetOperations) {
   EXPECT_FALSE(rhp::body::part_from_name("tail").has_value());
 }
 
+TEST(PartMask, ToStringListsNamesInPartOrder) {
+  EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask{}), "");
+  EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask{BodyPart::right_leg}), "right_leg");
+  // Part order, not the order the set was written in.
+  EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask{BodyPart::right_hand, BodyPart::head}), "head, right_hand");
+  EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask::all()),
+            "head, torso, left_arm, right_arm, left_hand, right_hand, left_leg, right_leg");
+}
+
 TEST(PartMask, BonesOfPartsMask) {
   const auto mask = rhp::body::bones_of(rhp::body::PartMask{BodyPart::left_leg});
   EXPECT_EQ(mask, rhp::body::bone_bit(Bone::left_upper_leg) | rhp::body::bone_bit(Bone::left_lower_leg) |
