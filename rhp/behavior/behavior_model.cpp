@@ -27,25 +27,8 @@ constexpr std::int64_t kMaxImportance = 1'000'000;
 constexpr std::int64_t kMaxIdleTicks = 30 * 60 * 10;  // ten minutes at 30 Hz
 static_assert(kMaxIdleTicks <= std::numeric_limits<std::uint16_t>::max());
 
-// The model format spells symbol labels itself: the spelling is part of the
-// format version, so a file stays valid whatever symbol::label_name prints in
-// logs. Today both are the same words.
-constexpr std::array<std::string_view, symbol::kLabelCount> kLabelNames = {
-    "pointing", "hands_up", "raise_hand", "head_turn", "walking", "folding_arms", "hand_to_waist", "say"};
-static_assert(static_cast<int>(symbol::Label::say) == symbol::kLabelCount - 1);
-
-std::optional<symbol::Label> label_from_format_name(std::string_view name) {
-  for (std::size_t i = 0; i < kLabelNames.size(); ++i) {
-    if (kLabelNames[i] == name) return static_cast<symbol::Label>(i);
-  }
-  return std::nullopt;
-}
-
-std::string_view format_name(symbol::Label l) {
-  const auto i = static_cast<std::size_t>(l);
-  return i < kLabelNames.size() ? kLabelNames[i] : std::string_view("?");
-}
-
+// Labels are spelt as the symbol vocabulary spells them (symbol::label_name):
+// one vocabulary for model files, transfer rules and transcripts.
 bool takes_side(symbol::Label l) {
   return l == symbol::Label::raise_hand || l == symbol::Label::hand_to_waist;
 }
@@ -373,14 +356,14 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
     }
 
     if (has_symbol) {
-      const auto label = label_from_format_name(ra.trigger_symbol);
+      const auto label = symbol::label_from_name(ra.trigger_symbol);
       if (!label) return err(where + "/trigger/symbol", "unknown symbol label " + in_quotes(ra.trigger_symbol));
       SymbolTrigger t;
       t.label = *label;
       if (!ra.trigger_side.empty()) {
         if (!takes_side(*label)) {
           return err(where + "/trigger/side",
-                     "only raise_hand and hand_to_waist take a side, not " + std::string(format_name(*label)));
+                     "only raise_hand and hand_to_waist take a side, not " + std::string(symbol::label_name(*label)));
         }
         if (ra.trigger_side == "left") {
           t.side = symbol::Side::left;
@@ -466,7 +449,7 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
         if (!other || other->label != a.symbol_trigger->label) continue;
         if (other->side && a.symbol_trigger->side && other->side != a.symbol_trigger->side) continue;
         const auto& ok = raw.actions[k];
-        return err(where + "/trigger", std::string(format_name(a.symbol_trigger->label)) +
+        return err(where + "/trigger", std::string(symbol::label_name(a.symbol_trigger->label)) +
                                            (a.symbol_trigger->side ? std::string(" ") + ra.trigger_side : "") +
                                            " is already answered by " + in_quotes(m.actions_[k].name) + " (" +
                                            (ok.where.empty() ? "/actions/" + std::to_string(k) : ok.where) + ")");
