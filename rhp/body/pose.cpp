@@ -83,6 +83,18 @@ inline glm::vec3 rotate(const glm::quat& q, const glm::vec3& v) {
   return v + q.w * t + glm::cross(u, t);
 }
 
+// Bitwise equality of two quaternions as two 64-bit compares: memcmp is not
+// inlined for this in every build, and this runs 55 times per avatar-frame.
+// Bitwise on purpose: -0.0 vs 0.0 or a NaN must still count as a change.
+inline bool same_bits(const glm::quat& a, const glm::quat& b) {
+  static_assert(sizeof(glm::quat) == 16);
+  std::uint64_t x[2];
+  std::uint64_t y[2];
+  std::memcpy(x, &a, sizeof x);
+  std::memcpy(y, &b, sizeof y);
+  return ((x[0] ^ y[0]) | (x[1] ^ y[1])) == 0;
+}
+
 }  // namespace
 
 void local_to_model(const Skeleton& skeleton, const Pose& pose, std::span<ModelTransform, kBoneCount> out) {
@@ -110,8 +122,7 @@ std::span<const ModelTransform, kBoneCount> IncrementalLocalToModel::update(cons
   const auto& parent_index = parents().index;
   BoneMask dirty = 0;
   for (int i = 0; i < kBoneCount; ++i) {
-    const bool changed =
-        std::memcmp(&pose.rotation[i], &previous_.rotation[i], sizeof(glm::quat)) != 0;  // NOLINT(bugprone-suspicious-memory-comparison)
+    const bool changed = !same_bits(pose.rotation[i], previous_.rotation[i]);
     const bool parent_dirty = i > 0 && ((dirty >> parent_index[i]) & 1u) != 0;
     if (!changed && !parent_dirty) continue;
     dirty |= BoneMask{1} << i;
