@@ -29,7 +29,7 @@ struct ActionEvent {
 };
 
 // Worst case per tick: every part preempted (a homeward each) plus the outwards.
-inline constexpr std::size_t kMaxEventsPerTick = 2 * body::kBodyPartCount;
+inline constexpr std::size_t kMaxEventsPerTick = std::size_t{2} * body::kBodyPartCount;
 using ActionEvents = FixedVector<ActionEvent, kMaxEventsPerTick>;
 
 std::string to_string(const ActionEvent& e, const BehaviorModel& model);

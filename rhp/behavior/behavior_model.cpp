@@ -24,7 +24,7 @@ constexpr std::size_t kMaxModelBytes = 1 << 20;
 constexpr std::string_view kFileKind = "behavior model";  // as messages name it: "... for a behavior model"
 constexpr std::size_t kMaxJsonDepth = 16;
 constexpr std::int64_t kMaxImportance = 1'000'000;
-constexpr std::int64_t kMaxIdleTicks = 30 * 60 * 10;  // ten minutes at 30 Hz
+constexpr std::int64_t kMaxIdleTicks = std::int64_t{30} * 60 * 10;  // ten minutes at 30 Hz
 static_assert(kMaxIdleTicks <= std::numeric_limits<std::uint16_t>::max());
 
 // Labels are spelt as the symbol vocabulary spells them (symbol::label_name):

@@ -17,7 +17,7 @@ constexpr float kMinTargetDistance = 1e-3f;
 // the authored arm only turns (pointing at someone across the room).
 constexpr float kReachShare = 0.98f;
 // A straight arm folds forward, toward the figure's front (+Z).
-const glm::vec3 kFront(0.0f, 0.0f, 1.0f);
+constexpr glm::vec3 kFront(0.0f, 0.0f, 1.0f);
 
 using Transforms = std::array<body::ModelTransform, body::kBoneCount>;
 
@@ -28,7 +28,7 @@ glm::vec3 tip_point(const body::Skeleton& skeleton, const Transforms& xf, body::
 }
 
 const glm::quat& parent_rotation(const Transforms& xf, body::Bone b) {
-  static const glm::quat kIdentity(1.0f, 0.0f, 0.0f, 0.0f);
+  static constexpr glm::quat kIdentity(1.0f, 0.0f, 0.0f, 0.0f);
   const auto p = body::parent(b);
   return p ? xf[body::index(*p)].rotation : kIdentity;
 }

@@ -32,9 +32,9 @@ glm::quat blend(const glm::quat& from, const glm::quat& to, float t) {
   // sin(tθ)/sin(θ) as a series in (cos θ − 1) (Eberly 2011), eight terms; the
   // last is scaled by 1 + µ so the truncation error is spread over [0, π/2].
   constexpr float kOnePlusMu = 1.85298109f;
-  constexpr float u[8] = {1.0f / (1 * 3),  1.0f / (2 * 5),  1.0f / (3 * 7),  1.0f / (4 * 9),
+  constexpr float kU[8] = {1.0f / (1 * 3),  1.0f / (2 * 5),  1.0f / (3 * 7),  1.0f / (4 * 9),
                           1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
-  constexpr float v[8] = {1.0f / 3,  2.0f / 5,  3.0f / 7,  4.0f / 9,
+  constexpr float kV[8] = {1.0f / 3,  2.0f / 5,  3.0f / 7,  4.0f / 9,
                           5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8.0f / 17.0f};
   const float xm1 = x - 1.0f;
   const float d = 1.0f - t;
@@ -43,8 +43,8 @@ glm::quat blend(const glm::quat& from, const glm::quat& to, float t) {
   float ct = 1.0f;
   float cd = 1.0f;
   for (int i = 7; i >= 0; --i) {
-    ct = 1.0f + (u[i] * t2 - v[i]) * xm1 * ct;
-    cd = 1.0f + (u[i] * d2 - v[i]) * xm1 * cd;
+    ct = 1.0f + (kU[i] * t2 - kV[i]) * xm1 * ct;
+    cd = 1.0f + (kU[i] * d2 - kV[i]) * xm1 * cd;
   }
   ct *= t;
   cd *= d;

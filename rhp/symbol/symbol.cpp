@@ -38,7 +38,7 @@ int used_params(Label l, TargetForm f) {
   return 0;
 }
 
-std::string in_label(Label l, std::string reason) { return std::string(label_name(l)) + ": " + reason; }
+std::string in_label(Label l, const std::string& reason) { return std::string(label_name(l)) + ": " + reason; }
 
 std::string join(const Symbol& s, int n) {
   std::string out;
