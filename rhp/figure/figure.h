@@ -13,6 +13,8 @@
 #include <glm/vec4.hpp>
 #include <span>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace rhp::figure {
@@ -43,6 +45,13 @@ struct MorphTargets {
   std::size_t count = 0;
   std::vector<std::string> names;  // from mesh.extras.targetNames when present, else empty
 };
+
+// Which VRM humanoid extension the file carried: 0.x faces -Z, 1.0 faces +Z.
+enum class VrmVersion : std::uint8_t { none, vrm0, vrm1 };
+
+// (VRM 1.0 bone name, glTF node index) pairs from the file's humanoid extension.
+// 0.x names are stored translated to 1.0 (0.x thumbProximal is 1.0 thumbMetacarpal).
+using VrmHumanBones = std::vector<std::pair<std::string, std::int32_t>>;
 
 // One triangle list; vertex attributes are parallel arrays of the same length.
 struct SkinnedMesh {
@@ -77,6 +86,11 @@ class Figure {
   std::span<const Material> materials() const { return materials_; }
   // Index of the joint with this name, kNone when there is none.
   std::int32_t find_joint(std::string_view joint_name) const;
+  // Index of the joint made from glTF node `node`, kNone when that node is no joint.
+  std::int32_t joint_of_node(std::int32_t node) const;
+  VrmVersion vrm_version() const { return vrm_version_; }
+  // Validated by the builder: known names, nodes in range, no bone or node twice.
+  const VrmHumanBones& vrm_human_bones() const { return vrm_human_bones_; }
 
  private:
   friend class FigureBuilder;
@@ -85,6 +99,8 @@ class Figure {
   std::vector<SkinnedMesh> skinned_;
   std::vector<RigidMesh> rigid_;
   std::vector<Material> materials_;
+  VrmVersion vrm_version_ = VrmVersion::none;
+  VrmHumanBones vrm_human_bones_;
 };
 
 }  // namespace rhp::figure

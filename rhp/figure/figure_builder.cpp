@@ -1,7 +1,10 @@
 #include "rhp/figure/figure_builder.h"
 
 #include <cmath>
+#include <set>
 #include <string>
+
+#include "rhp/body/humanoid.h"
 #include <utility>
 
 namespace rhp::figure {
@@ -9,6 +12,13 @@ namespace rhp::figure {
 std::int32_t Figure::find_joint(std::string_view joint_name) const {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     if (joints_[j].name == joint_name) return static_cast<std::int32_t>(j);
+  }
+  return kNone;
+}
+
+std::int32_t Figure::joint_of_node(std::int32_t node) const {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    if (joints_[j].node == node) return static_cast<std::int32_t>(j);
   }
   return kNone;
 }
@@ -43,12 +53,37 @@ class FigureBuilder {
     if (Status s = make_skeleton(); !s) return s.error();
     if (Status s = make_materials(); !s) return s.error();
     if (Status s = make_meshes(); !s) return s.error();
+    if (Status s = check_vrm(); !s) return s.error();
     figure_.name_ = raw_.source;
     return std::move(figure_);
   }
 
  private:
   Error refuse(const std::string& reason) const { return fail(at_ + reason); }
+
+  // The loader checks this too, with file locations; a hand-made RawFigure
+  // gets the same guarantees here.
+  Status check_vrm() {
+    if (raw_.vrm_version == VrmVersion::none && !raw_.vrm_human_bones.empty())
+      return refuse("VRM humanoid bones given without a VRM version");
+    if (raw_.vrm_human_bones.size() > static_cast<std::size_t>(body::kBoneCount))
+      return refuse("more VRM humanoid bones than there are humanoid bones");
+    std::set<std::string> bones;
+    std::set<std::int32_t> nodes;
+    for (const auto& [name, node] : raw_.vrm_human_bones) {
+      if (!body::bone_from_vrm_name(name)) return refuse("unknown VRM humanoid bone \"" + name + "\"");
+      if (!in_range(node, raw_.nodes.size())) {
+        return refuse("VRM humanoid bone " + name + " is node " + std::to_string(node) + ", but there are " +
+                      num(raw_.nodes.size()) + " nodes");
+      }
+      if (!bones.insert(name).second) return refuse("VRM humanoid bone " + name + " is given twice");
+      if (!nodes.insert(node).second)
+        return refuse("node " + std::to_string(node) + " is given for two VRM humanoid bones");
+    }
+    figure_.vrm_version_ = raw_.vrm_version;
+    figure_.vrm_human_bones_ = raw_.vrm_human_bones;
+    return {};
+  }
 
   Status check_counts() const {
     if (raw_.nodes.size() > kMaxNodes) {

@@ -74,6 +74,8 @@ struct RawFigure {
   std::vector<RawSkin> skins;
   std::vector<RawMaterial> materials;
   std::size_t texture_count = 0;
+  VrmVersion vrm_version = VrmVersion::none;
+  VrmHumanBones vrm_human_bones;  // empty unless vrm_version != none
 };
 
 // Validates `raw` and builds the Figure. The skeleton is the first skin's joints

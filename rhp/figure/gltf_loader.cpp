@@ -15,6 +15,7 @@
 #pragma GCC diagnostic ignored "-Wshadow"
 #pragma GCC diagnostic ignored "-Wconversion"
 #pragma GCC diagnostic ignored "-Wpedantic"
+#include "rhp/body/humanoid.h"
 #include "rhp/figure/tiny_gltf_config.h"
 #pragma GCC diagnostic pop
 
@@ -460,6 +461,7 @@ class RawFigureReader {
       raw_.materials.push_back(std::move(out));
     }
     raw_.texture_count = model_.textures.size();
+    if (Status s = read_vrm_humanoid(); !s) return s.error();
     return std::move(raw_);
   }
 
@@ -608,6 +610,72 @@ class RawFigureReader {
       mesh.primitives.push_back(std::move(out));
     }
     raw_.meshes.push_back(std::move(mesh));
+    return {};
+  }
+
+  // VRM 1.0 keeps humanBones as an object keyed by bone name, VRM 0.x as an
+  // array of {bone, node}; both become (1.0 name, node) pairs.
+  Status read_vrm_humanoid() {
+    const auto& ext = model_.extensions;
+    if (auto it = ext.find("VRMC_vrm"); it != ext.end()) {
+      const std::string at = "extensions.VRMC_vrm.humanoid.humanBones";
+      const tinygltf::Value& vrm = it->second;
+      if (!vrm.IsObject() || !vrm.Get("humanoid").IsObject() ||
+          !vrm.Get("humanoid").Get("humanBones").IsObject())
+        return fail(at + " is missing or not an object");
+      raw_.vrm_version = VrmVersion::vrm1;
+      const tinygltf::Value& bones = vrm.Get("humanoid").Get("humanBones");
+      for (const std::string& key : bones.Keys()) {
+        const tinygltf::Value& b = bones.Get(key);
+        const std::string where = at + "." + key;
+        if (!b.IsObject()) return fail(where + " is not an object");
+        if (Status s = add_vrm_bone(key, b.Get("node"), where + ".node"); !s) return s;
+      }
+      return {};
+    }
+    if (auto it = ext.find("VRM"); it != ext.end()) {
+      const std::string at = "extensions.VRM.humanoid.humanBones";
+      const tinygltf::Value& vrm = it->second;
+      if (!vrm.IsObject() || !vrm.Get("humanoid").IsObject() || !vrm.Get("humanoid").Get("humanBones").IsArray())
+        return fail(at + " is missing or not an array");
+      raw_.vrm_version = VrmVersion::vrm0;
+      const tinygltf::Value& bones = vrm.Get("humanoid").Get("humanBones");
+      for (std::size_t k = 0; k < bones.ArrayLen(); ++k) {
+        const tinygltf::Value& b = bones.Get(static_cast<int>(k));
+        const std::string where = at + "[" + num(k) + "]";
+        if (!b.IsObject() || !b.Get("bone").IsString())
+          return fail(where + ".bone is missing or not a string");
+        std::string name = b.Get("bone").Get<std::string>();
+        // VRM 0.x counts thumb joints from the proximal; 1.0 from the metacarpal.
+        for (const char* side : {"left", "right"}) {
+          const std::string s(side);
+          if (name == s + "ThumbProximal") name = s + "ThumbMetacarpal";
+          else if (name == s + "ThumbIntermediate") name = s + "ThumbProximal";
+        }
+        if (Status s = add_vrm_bone(name, b.Get("node"), where + ".node"); !s) return s;
+      }
+    }
+    return {};
+  }
+
+  Status add_vrm_bone(const std::string& name, const tinygltf::Value& node, const std::string& where) {
+    if (!body::bone_from_vrm_name(name))
+      return fail(where + ": unknown humanoid bone \"" + name + "\"");
+    if (!node.IsNumber()) return fail(where + " is missing or not a number");
+    const double v = node.GetNumberAsDouble();
+    if (!(v >= 0.0 && v < static_cast<double>(model_.nodes.size())) || v != std::floor(v)) {
+      const std::string shown = v == std::floor(v) && std::fabs(v) < 1e15 ? std::to_string(static_cast<long long>(v))
+                                                                          : std::to_string(v);
+      return fail(where + " is " + shown + ", not a node index (the file has " +
+                  num(model_.nodes.size()) + " nodes)");
+    }
+    const auto index = static_cast<std::int32_t>(v);
+    for (const auto& [other, other_node] : raw_.vrm_human_bones) {
+      if (other == name) return fail(where + ": humanoid bone " + name + " is given twice");
+      if (other_node == index)
+        return fail(where + ": node " + std::to_string(index) + " is already humanoid bone " + other);
+    }
+    raw_.vrm_human_bones.emplace_back(name, index);
     return {};
   }
 
