@@ -12,12 +12,13 @@ namespace rhp::app {
 namespace {
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: rhp bench runtime [--avatars N] [--json] [--min-time SECONDS] [--l2m incremental|full]\n"
-               "          [--load typical|busy]\n"
-               "          [--behavior FILE] [--motion FILE]\n"
-               "  Cost of one avatar-frame (planner tick + motion generation + buffer/fusion +\n"
-               "  local-to-model, 55-bone humanoid) and heap allocations per steady frame.\n");
+  std::fprintf(
+      stderr,
+      "usage: rhp bench runtime [--avatars N] [--json] [--min-time SECONDS] [--l2m incremental|full]\n"
+      "          [--load typical|busy]\n"
+      "          [--behavior FILE] [--motion FILE]\n"
+      "  Cost of one avatar-frame (planner tick + motion generation + buffer/fusion +\n"
+      "  local-to-model, 55-bone humanoid) and heap allocations per steady frame.\n");
   return 2;
 }
 
@@ -45,7 +46,8 @@ int run_bench(const std::vector<std::string>& args) {
       json = true;
     } else if (a == "--avatars" && has_value) {
       if (!parse_int(args[++i], config.avatars)) {
-        std::fprintf(stderr, "rhp bench: --avatars wants a count from 1 to 1000000, got '%s'\n", args[i].c_str());
+        std::fprintf(stderr, "rhp bench: --avatars wants a count from 1 to 1000000, got '%s'\n",
+                     args[i].c_str());
         return 2;
       }
     } else if (a == "--min-time" && has_value) {
@@ -79,12 +81,12 @@ int run_bench(const std::vector<std::string>& args) {
   if (json) {
     std::printf(
         "{\"benchmark\":\"runtime\",\"avatars\":%d,\"bones\":%d,\"frames\":%lld,"
-        "\"ns_per_avatar_frame\":%.1f,\"allocs_per_frame\":%.3f,\"events_per_avatar_second\":%.2f,\"driven_bones_per_avatar\":%.1f,"
+        "\"ns_per_avatar_frame\":%.1f,\"allocs_per_frame\":%.3f,\"events_per_avatar_second\":%.2f,\"driven_"
+        "bones_per_avatar\":%.1f,"
         "\"load\":\"%s\",\"local_to_model\":\"%s\",\"recomputed_bones_per_avatar\":%.1f}\n",
         r.avatars, r.bones, static_cast<long long>(r.frames), r.ns_per_avatar_frame, r.allocs_per_frame,
-        r.events_per_avatar_second, r.driven_bones_per_avatar,
-        config.busy ? "busy" : "typical", config.incremental_local_to_model ? "incremental" : "full",
-        r.recomputed_bones_per_avatar);
+        r.events_per_avatar_second, r.driven_bones_per_avatar, config.busy ? "busy" : "typical",
+        config.incremental_local_to_model ? "incremental" : "full", r.recomputed_bones_per_avatar);
   } else {
     std::printf("runtime: %d avatars x %d bones, %s load, %lld frames\n", r.avatars, r.bones,
                 config.busy ? "busy" : "typical", static_cast<long long>(r.frames));
@@ -94,7 +96,8 @@ int run_bench(const std::vector<std::string>& args) {
     std::printf("  %.2f planner events per avatar-second, %.1f bones driven by motions per avatar-frame\n",
                 r.events_per_avatar_second, r.driven_bones_per_avatar);
     std::printf("  local-to-model %s: %.1f of %d bones recomputed per avatar-frame\n",
-                config.incremental_local_to_model ? "incremental" : "full", r.recomputed_bones_per_avatar, r.bones);
+                config.incremental_local_to_model ? "incremental" : "full", r.recomputed_bones_per_avatar,
+                r.bones);
   }
   return 0;
 }

@@ -9,11 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <glm/geometric.hpp>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <glm/geometric.hpp>
 
 #include "game/app/commands.h"
 #include "rhp/behavior/action_planner.h"
@@ -67,7 +66,7 @@ struct DemoAvatar {
   std::vector<glm::vec3> others;  // every participant's chest, in this avatar's model space
   int pointing_target = -1;       // participant to report the aim for, once the outward ends
   std::int32_t report_tick = -1;
-  std::string last_buffer;        // the motion buffer as last printed
+  std::string last_buffer;          // the motion buffer as last printed
   bool habit_on_right_arm = false;  // a spontaneous action holds the right arm
   std::int32_t cue_release_tick = -1;
 };
@@ -106,8 +105,9 @@ float pointing_error_deg(const DemoAvatar& a, const glm::vec3& target) {
 }
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: rhp demo [--avatars N (2..8)] [--seconds S] [--seed N] [--behavior FILE] [--motion FILE]\n");
+  std::fprintf(
+      stderr,
+      "usage: rhp demo [--avatars N (2..8)] [--seconds S] [--seed N] [--behavior FILE] [--motion FILE]\n");
   return 2;
 }
 
@@ -148,19 +148,21 @@ int run_demo(const std::vector<std::string>& args) {
     return 1;
   }
 
-  std::printf("rhp demo: %d avatars in a circle, %d s at %d Hz, seed %lu\n", avatars, seconds, kTicksPerSecond,
-              seed);
+  std::printf("rhp demo: %d avatars in a circle, %d s at %d Hz, seed %lu\n", avatars, seconds,
+              kTicksPerSecond, seed);
   std::printf("behavior model %s, motion model %s\n", behavior_path.c_str(), motion_path.c_str());
 
   std::vector<std::unique_ptr<DemoAvatar>> room;
   for (int i = 0; i < avatars; ++i) {
-    room.push_back(std::make_unique<DemoAvatar>(*behavior, *motion_model, seed * 1000u + static_cast<unsigned>(i)));
+    room.push_back(
+        std::make_unique<DemoAvatar>(*behavior, *motion_model, seed * 1000u + static_cast<unsigned>(i)));
     room.back()->others = layout_for(i, avatars);
   }
   // Mental state differs per person: P0 bored, P1 excited, the rest in between.
   const auto set_mental = [&](int who, const char* name, double value) {
     for (std::size_t k = 0; k < behavior->mental_parameters().size(); ++k) {
-      if (behavior->mental_parameters()[k].name == name) room[who]->planner.set_mental(k, Fixed::from_double(value));
+      if (behavior->mental_parameters()[k].name == name)
+        room[who]->planner.set_mental(k, Fixed::from_double(value));
     }
   };
   set_mental(0, "boredom", 1.0);
@@ -185,9 +187,11 @@ int run_demo(const std::vector<std::string>& args) {
         a.cue_release_tick = tick + kCueHoldTicks;
       }
       if (i == 0 && tick == a.cue_release_tick) {
-        inbox.push_back(symbol::Symbol::pointing_at(static_cast<symbol::ParticipantId>(2 % avatars)).released());
+        inbox.push_back(
+            symbol::Symbol::pointing_at(static_cast<symbol::ParticipantId>(2 % avatars)).released());
       }
-      for (const auto& s : inbox) std::printf("tick %4d  P%d sends %s\n", tick, i, symbol::to_string(s).c_str());
+      for (const auto& s : inbox)
+        std::printf("tick %4d  P%d sends %s\n", tick, i, symbol::to_string(s).c_str());
       a.planner.advance(tick, inbox, events);
       for (std::size_t k = 0; k < mental_count; ++k) mental[k] = a.planner.mental(k);
       for (const auto& e : events) {
@@ -197,9 +201,10 @@ int run_demo(const std::vector<std::string>& args) {
         if (e.parts.contains(body::BodyPart::right_arm)) {
           a.habit_on_right_arm = e.phase == behavior::Phase::outward && !e.from_symbol;
         }
-        a.motion.apply(e, motion::TargetLayout{a.others}, std::span<const Fixed>(mental.data(), mental_count));
-        if (e.phase == behavior::Phase::outward && e.from_symbol && e.symbol.label == symbol::Label::pointing &&
-            e.symbol.form == symbol::TargetForm::participant) {
+        a.motion.apply(e, motion::TargetLayout{a.others},
+                       std::span<const Fixed>(mental.data(), mental_count));
+        if (e.phase == behavior::Phase::outward && e.from_symbol &&
+            e.symbol.label == symbol::Label::pointing && e.symbol.form == symbol::TargetForm::participant) {
           a.pointing_target = e.symbol.param[0];
           a.report_tick = tick + e.duration_ticks;
         }
@@ -207,18 +212,21 @@ int run_demo(const std::vector<std::string>& args) {
       a.motion.evaluate(static_cast<double>(tick), a.pose);
       std::string buffer = motion::describe(a.motion.buffer(), a.motion.model());
       if (buffer != a.last_buffer) {
-        std::printf("tick %4d  P%d motion buffer %s\n", tick, i, buffer.empty() ? "(empty: holding)" : buffer.c_str());
+        std::printf("tick %4d  P%d motion buffer %s\n", tick, i,
+                    buffer.empty() ? "(empty: holding)" : buffer.c_str());
         a.last_buffer = std::move(buffer);
       }
       if (tick == a.report_tick && a.pointing_target >= 0) {
         std::printf("tick %4d  P%d right arm points %.1f deg off P%d\n", tick, i,
-                    static_cast<double>(pointing_error_deg(a, a.others[a.pointing_target])), a.pointing_target);
+                    static_cast<double>(pointing_error_deg(a, a.others[a.pointing_target])),
+                    a.pointing_target);
         a.report_tick = -1;
       }
     }
   }
   for (int i = 0; i < avatars; ++i) {
-    std::printf("P%d planner checksum %016llx\n", i, static_cast<unsigned long long>(room[i]->planner.checksum()));
+    std::printf("P%d planner checksum %016llx\n", i,
+                static_cast<unsigned long long>(room[i]->planner.checksum()));
   }
   return 0;
 }

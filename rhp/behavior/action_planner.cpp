@@ -30,9 +30,12 @@ void push(ActionEvents& out, const ActionEvent& e) {
 }  // namespace
 
 ActionPlanner::ActionPlanner(const BehaviorModel& model, std::uint64_t seed) : model_(&model), rng_(seed) {
-  RHP_ASSERT(model.mental_parameters().size() <= kMaxMentalParameters, "ActionPlanner: model has too many mental parameters");
-  RHP_ASSERT(!model.actions().empty() && model.actions().size() <= kMaxActions, "ActionPlanner: model not built");
-  for (std::size_t i = 0; i < model.mental_parameters().size(); ++i) mental_[i] = model.mental_parameters()[i].initial;
+  RHP_ASSERT(model.mental_parameters().size() <= kMaxMentalParameters,
+             "ActionPlanner: model has too many mental parameters");
+  RHP_ASSERT(!model.actions().empty() && model.actions().size() <= kMaxActions,
+             "ActionPlanner: model not built");
+  for (std::size_t i = 0; i < model.mental_parameters().size(); ++i)
+    mental_[i] = model.mental_parameters()[i].initial;
 }
 
 Fixed ActionPlanner::mental(std::size_t parameter) const {
@@ -58,7 +61,8 @@ std::int32_t ActionPlanner::importance(const Slot& s) const {
 }
 
 void ActionPlanner::advance(std::int32_t tick, std::span<const symbol::Symbol> symbols, ActionEvents& out) {
-  RHP_ASSERT(symbols.size() <= kMaxSymbolsPerTick, "ActionPlanner::advance: more than kMaxSymbolsPerTick symbols");
+  RHP_ASSERT(symbols.size() <= kMaxSymbolsPerTick,
+             "ActionPlanner::advance: more than kMaxSymbolsPerTick symbols");
   RHP_ASSERT(!started_ || std::int64_t{tick} == std::int64_t{last_tick_} + 1,
              "ActionPlanner::advance: ticks must follow each other");
   if (!started_) {
@@ -101,8 +105,8 @@ void ActionPlanner::start_homeward(std::int32_t tick, Slot& s, ActionEvents& out
   push(out, e);
 }
 
-void ActionPlanner::start_outward(std::int32_t tick, ActionId action, bool from_symbol, const symbol::Symbol& sym,
-                                  ActionEvents& out) {
+void ActionPlanner::start_outward(std::int32_t tick, ActionId action, bool from_symbol,
+                                  const symbol::Symbol& sym, ActionEvents& out) {
   const Action& a = model_->action(action);
   Slot s;
   s.action = action;
@@ -344,14 +348,16 @@ Status ActionPlanner::load(BinaryReader& r) {
   const std::int32_t last_tick = r.i32();
   const std::int32_t last_symbol_tick = r.i32();
   if (!r.ok()) return failed();
-  if (!started && (last_tick != 0 || last_symbol_tick != 0)) return refuse("a planner that never ran has ticks");
+  if (!started && (last_tick != 0 || last_symbol_tick != 0))
+    return refuse("a planner that never ran has ticks");
   if (last_symbol_tick > last_tick) return refuse("last symbol tick is after the last tick");
 
   const std::size_t model_mental = model_->mental_parameters().size();
   const std::uint32_t mental_count = r.count(kMaxMentalParameters, "mental parameter");
   if (!r.ok()) return failed();
   if (mental_count != model_mental) {
-    return refuse(std::to_string(mental_count) + " mental parameters, the model has " + std::to_string(model_mental));
+    return refuse(std::to_string(mental_count) + " mental parameters, the model has " +
+                  std::to_string(model_mental));
   }
   std::array<Fixed, kMaxMentalParameters> mental{};
   for (std::size_t i = 0; i < mental_count; ++i) mental[i] = r.fixed();
@@ -419,8 +425,8 @@ Status ActionPlanner::load(BinaryReader& r) {
         break;
     }
     if (s.remaining < min_remaining || s.remaining > max_remaining) {
-      return refuse(at + std::to_string(s.remaining) + " ticks left is outside " + std::to_string(min_remaining) +
-                    ".." + std::to_string(max_remaining));
+      return refuse(at + std::to_string(s.remaining) + " ticks left is outside " +
+                    std::to_string(min_remaining) + ".." + std::to_string(max_remaining));
     }
     const bool pushed = slots.push_back(s);
     RHP_ASSERT(pushed, "slot count was checked against the capacity");

@@ -46,7 +46,8 @@ std::string fixed_text(Fixed v) {
 bool parse_action(json::Reader& p, const Json& j, const std::string& where, RawBehaviorModel::RawAction& a) {
   a.where = where;
   if (!p.object(j, where)) return false;
-  if (!p.only_keys(j, where, {"name", "parts", "importance", "trigger", "spontaneous", "ticks"})) return false;
+  if (!p.only_keys(j, where, {"name", "parts", "importance", "trigger", "spontaneous", "ticks"}))
+    return false;
   if (!p.string_member(j, "name", where, a.name, kRequired)) return false;
 
   const Json* parts = p.member(j, "parts", where, kRequired);
@@ -117,7 +118,8 @@ Expected<RawBehaviorModel> parse_document(const Json& doc, std::string_view sour
   RawBehaviorModel raw;
   raw.source = std::string(source);
   if (!p.object(doc, "")) return p.error();
-  if (!p.only_keys(doc, "", {"format", "version", "mental_parameters", "spontaneous", "actions"})) return p.error();
+  if (!p.only_keys(doc, "", {"format", "version", "mental_parameters", "spontaneous", "actions"}))
+    return p.error();
 
   // The version is checked here as well as in build(): another version may be
   // shaped differently, and "unsupported version" says more than the first
@@ -147,7 +149,8 @@ Expected<RawBehaviorModel> parse_document(const Json& doc, std::string_view sour
   }
 
   if (const Json* sp = p.member(doc, "spontaneous", "", kOptional)) {
-    if (!p.object(*sp, "/spontaneous") || !p.only_keys(*sp, "/spontaneous", {"idle_ticks", "chance_per_tick"})) {
+    if (!p.object(*sp, "/spontaneous") ||
+        !p.only_keys(*sp, "/spontaneous", {"idle_ticks", "chance_per_tick"})) {
       return p.error();
     }
     if (!p.integer_member(*sp, "idle_ticks", "/spontaneous", raw.idle_ticks, kRequired)) return p.error();
@@ -203,7 +206,8 @@ void write_canonical(BinaryWriter& w, const BehaviorModel& m) {
     w.boolean(a.symbol_trigger.has_value());
     if (a.symbol_trigger) {
       w.u8(static_cast<std::uint8_t>(a.symbol_trigger->label));
-      w.u8(a.symbol_trigger->side ? static_cast<std::uint8_t>(1 + static_cast<int>(*a.symbol_trigger->side)) : 0);
+      w.u8(a.symbol_trigger->side ? static_cast<std::uint8_t>(1 + static_cast<int>(*a.symbol_trigger->side))
+                                  : 0);
     }
     w.boolean(a.spontaneous.has_value());
     if (a.spontaneous) {
@@ -289,8 +293,8 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
     if (p.name.empty()) return err(where + "/name", "empty name");
     for (std::size_t k = 0; k < i; ++k) {
       if (raw.mental_parameters[k].name == p.name) {
-        return err(where + "/name", "duplicate mental parameter " + in_quotes(p.name) + " (also /mental_parameters/" +
-                                        std::to_string(k) + ")");
+        return err(where + "/name", "duplicate mental parameter " + in_quotes(p.name) +
+                                        " (also /mental_parameters/" + std::to_string(k) + ")");
       }
     }
     m.mental_.push_back(p);
@@ -357,20 +361,22 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
 
     if (has_symbol) {
       const auto label = symbol::label_from_name(ra.trigger_symbol);
-      if (!label) return err(where + "/trigger/symbol", "unknown symbol label " + in_quotes(ra.trigger_symbol));
+      if (!label)
+        return err(where + "/trigger/symbol", "unknown symbol label " + in_quotes(ra.trigger_symbol));
       SymbolTrigger t;
       t.label = *label;
       if (!ra.trigger_side.empty()) {
         if (!takes_side(*label)) {
-          return err(where + "/trigger/side",
-                     "only raise_hand and hand_to_waist take a side, not " + std::string(symbol::label_name(*label)));
+          return err(where + "/trigger/side", "only raise_hand and hand_to_waist take a side, not " +
+                                                  std::string(symbol::label_name(*label)));
         }
         if (ra.trigger_side == "left") {
           t.side = symbol::Side::left;
         } else if (ra.trigger_side == "right") {
           t.side = symbol::Side::right;
         } else {
-          return err(where + "/trigger/side", "unknown side " + in_quotes(ra.trigger_side) + " (left or right)");
+          return err(where + "/trigger/side",
+                     "unknown side " + in_quotes(ra.trigger_side) + " (left or right)");
         }
       }
       if (ra.importance < 0 || ra.importance > kMaxImportance) {
@@ -430,7 +436,8 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
     }
     if (has_symbol) {
       if (ra.hold < 0 || ra.hold > kMaxDurationTicks) {
-        return err(kw + "/hold", range_text(ra.hold, 0, kMaxDurationTicks) + " (0 = until the symbol is released)");
+        return err(kw + "/hold",
+                   range_text(ra.hold, 0, kMaxDurationTicks) + " (0 = until the symbol is released)");
       }
       a.durations.hold = static_cast<std::uint16_t>(ra.hold);
     } else {
@@ -449,10 +456,11 @@ Expected<BehaviorModel> build(const RawBehaviorModel& raw) {
         if (!other || other->label != a.symbol_trigger->label) continue;
         if (other->side && a.symbol_trigger->side && other->side != a.symbol_trigger->side) continue;
         const auto& ok = raw.actions[k];
-        return err(where + "/trigger", std::string(symbol::label_name(a.symbol_trigger->label)) +
-                                           (a.symbol_trigger->side ? std::string(" ") + ra.trigger_side : "") +
-                                           " is already answered by " + in_quotes(m.actions_[k].name) + " (" +
-                                           (ok.where.empty() ? "/actions/" + std::to_string(k) : ok.where) + ")");
+        return err(where + "/trigger",
+                   std::string(symbol::label_name(a.symbol_trigger->label)) +
+                       (a.symbol_trigger->side ? std::string(" ") + ra.trigger_side : "") +
+                       " is already answered by " + in_quotes(m.actions_[k].name) + " (" +
+                       (ok.where.empty() ? "/actions/" + std::to_string(k) : ok.where) + ")");
       }
     }
     m.actions_.push_back(std::move(a));

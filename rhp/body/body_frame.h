@@ -5,15 +5,22 @@
 
 #include <array>
 #include <cstdint>
-#include <string_view>
-
 #include <glm/vec3.hpp>
+#include <string_view>
 
 namespace rhp::body {
 
 enum class Joint : std::uint8_t {
-  head, torso, left_hand, right_hand, left_elbow, right_elbow,
-  left_knee, right_knee, left_foot, right_foot,
+  head,
+  torso,
+  left_hand,
+  right_hand,
+  left_elbow,
+  right_elbow,
+  left_knee,
+  right_knee,
+  left_foot,
+  right_foot,
 };
 inline constexpr int kJointCount = 10;
 

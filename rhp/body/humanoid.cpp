@@ -94,7 +94,8 @@ constexpr std::array<std::string_view, kBodyPartCount> kPartNames = {
 struct PartTable {
   std::array<std::vector<Bone>, kBodyPartCount> bones;
   PartTable() {
-    for (int i = 0; i < kBoneCount; ++i) bones[static_cast<int>(kBones[i].part)].push_back(static_cast<Bone>(i));
+    for (int i = 0; i < kBoneCount; ++i)
+      bones[static_cast<int>(kBones[i].part)].push_back(static_cast<Bone>(i));
   }
 };
 const PartTable& part_table() {

@@ -14,21 +14,61 @@
 namespace rhp::body {
 
 enum class Bone : std::uint8_t {
-  hips, spine, chest, upper_chest, neck, head, left_eye, right_eye, jaw,
-  left_upper_leg, left_lower_leg, left_foot, left_toes,
-  right_upper_leg, right_lower_leg, right_foot, right_toes,
-  left_shoulder, left_upper_arm, left_lower_arm, left_hand,
-  left_thumb_metacarpal, left_thumb_proximal, left_thumb_distal,
-  left_index_proximal, left_index_intermediate, left_index_distal,
-  left_middle_proximal, left_middle_intermediate, left_middle_distal,
-  left_ring_proximal, left_ring_intermediate, left_ring_distal,
-  left_little_proximal, left_little_intermediate, left_little_distal,
-  right_shoulder, right_upper_arm, right_lower_arm, right_hand,
-  right_thumb_metacarpal, right_thumb_proximal, right_thumb_distal,
-  right_index_proximal, right_index_intermediate, right_index_distal,
-  right_middle_proximal, right_middle_intermediate, right_middle_distal,
-  right_ring_proximal, right_ring_intermediate, right_ring_distal,
-  right_little_proximal, right_little_intermediate, right_little_distal,
+  hips,
+  spine,
+  chest,
+  upper_chest,
+  neck,
+  head,
+  left_eye,
+  right_eye,
+  jaw,
+  left_upper_leg,
+  left_lower_leg,
+  left_foot,
+  left_toes,
+  right_upper_leg,
+  right_lower_leg,
+  right_foot,
+  right_toes,
+  left_shoulder,
+  left_upper_arm,
+  left_lower_arm,
+  left_hand,
+  left_thumb_metacarpal,
+  left_thumb_proximal,
+  left_thumb_distal,
+  left_index_proximal,
+  left_index_intermediate,
+  left_index_distal,
+  left_middle_proximal,
+  left_middle_intermediate,
+  left_middle_distal,
+  left_ring_proximal,
+  left_ring_intermediate,
+  left_ring_distal,
+  left_little_proximal,
+  left_little_intermediate,
+  left_little_distal,
+  right_shoulder,
+  right_upper_arm,
+  right_lower_arm,
+  right_hand,
+  right_thumb_metacarpal,
+  right_thumb_proximal,
+  right_thumb_distal,
+  right_index_proximal,
+  right_index_intermediate,
+  right_index_distal,
+  right_middle_proximal,
+  right_middle_intermediate,
+  right_middle_distal,
+  right_ring_proximal,
+  right_ring_intermediate,
+  right_ring_distal,
+  right_little_proximal,
+  right_little_intermediate,
+  right_little_distal,
 };
 
 inline constexpr int kBoneCount = 55;
@@ -46,7 +86,14 @@ std::optional<Bone> parent(Bone b);
 
 // Body parts: the unit of collision for the action planner and motion buffer.
 enum class BodyPart : std::uint8_t {
-  head, torso, left_arm, right_arm, left_hand, right_hand, left_leg, right_leg,
+  head,
+  torso,
+  left_arm,
+  right_arm,
+  left_hand,
+  right_hand,
+  left_leg,
+  right_leg,
 };
 inline constexpr int kBodyPartCount = 8;
 
@@ -70,7 +117,9 @@ class PartMask {
   constexpr bool operator==(const PartMask&) const = default;
 
  private:
-  static constexpr std::uint16_t bit(BodyPart p) { return static_cast<std::uint16_t>(1u << static_cast<int>(p)); }
+  static constexpr std::uint16_t bit(BodyPart p) {
+    return static_cast<std::uint16_t>(1u << static_cast<int>(p));
+  }
   std::uint16_t bits_ = 0;
 };
 

@@ -5,11 +5,10 @@
 #pragma once
 
 #include <array>
-#include <span>
-
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <span>
 
 #include "rhp/body/humanoid.h"
 

@@ -7,13 +7,12 @@
 #include <string_view>
 
 namespace rhp::detail {
-[[noreturn]] void assert_failed(const char* condition, std::string_view message, const char* file,
-                                int line);
+[[noreturn]] void assert_failed(const char* condition, std::string_view message, const char* file, int line);
 }
 
-#define RHP_ASSERT(condition, message)                                               \
-  do {                                                                               \
-    if (!(condition)) [[unlikely]] {                                                 \
-      ::rhp::detail::assert_failed(#condition, (message), __FILE__, __LINE__);       \
-    }                                                                                \
+#define RHP_ASSERT(condition, message)                                         \
+  do {                                                                         \
+    if (!(condition)) [[unlikely]] {                                           \
+      ::rhp::detail::assert_failed(#condition, (message), __FILE__, __LINE__); \
+    }                                                                          \
   } while (false)

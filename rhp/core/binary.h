@@ -50,8 +50,7 @@ class BinaryWriter {
 class BinaryReader {
  public:
   // `what` names the data in error messages ("save state", "symbol packet").
-  BinaryReader(std::span<const std::uint8_t> data, std::string_view what)
-      : data_(data), what_(what) {}
+  BinaryReader(std::span<const std::uint8_t> data, std::string_view what) : data_(data), what_(what) {}
 
   std::uint8_t u8() { return static_cast<std::uint8_t>(get_le(1)); }
   std::uint16_t u16() { return static_cast<std::uint16_t>(get_le(2)); }

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "rhp/body/humanoid.h"
-#include <utility>
 
 namespace rhp::figure {
 

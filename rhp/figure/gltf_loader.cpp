@@ -636,7 +636,8 @@ class RawFigureReader {
     if (auto it = ext.find("VRM"); it != ext.end()) {
       const std::string at = "extensions.VRM.humanoid.humanBones";
       const tinygltf::Value& vrm = it->second;
-      if (!vrm.IsObject() || !vrm.Get("humanoid").IsObject() || !vrm.Get("humanoid").Get("humanBones").IsArray())
+      if (!vrm.IsObject() || !vrm.Get("humanoid").IsObject() ||
+          !vrm.Get("humanoid").Get("humanBones").IsArray())
         return fail(at + " is missing or not an array");
       raw_.vrm_version = VrmVersion::vrm0;
       const tinygltf::Value& bones = vrm.Get("humanoid").Get("humanBones");
@@ -649,8 +650,10 @@ class RawFigureReader {
         // VRM 0.x counts thumb joints from the proximal; 1.0 from the metacarpal.
         for (const char* side : {"left", "right"}) {
           const std::string s(side);
-          if (name == s + "ThumbProximal") name = s + "ThumbMetacarpal";
-          else if (name == s + "ThumbIntermediate") name = s + "ThumbProximal";
+          if (name == s + "ThumbProximal")
+            name = s + "ThumbMetacarpal";
+          else if (name == s + "ThumbIntermediate")
+            name = s + "ThumbProximal";
         }
         if (Status s = add_vrm_bone(name, b.Get("node"), where + ".node"); !s) return s;
       }
@@ -659,15 +662,15 @@ class RawFigureReader {
   }
 
   Status add_vrm_bone(const std::string& name, const tinygltf::Value& node, const std::string& where) {
-    if (!body::bone_from_vrm_name(name))
-      return fail(where + ": unknown humanoid bone \"" + name + "\"");
+    if (!body::bone_from_vrm_name(name)) return fail(where + ": unknown humanoid bone \"" + name + "\"");
     if (!node.IsNumber()) return fail(where + " is missing or not a number");
     const double v = node.GetNumberAsDouble();
     if (!(v >= 0.0 && v < static_cast<double>(model_.nodes.size())) || v != std::floor(v)) {
-      const std::string shown = v == std::floor(v) && std::fabs(v) < 1e15 ? std::to_string(static_cast<long long>(v))
-                                                                          : std::to_string(v);
-      return fail(where + " is " + shown + ", not a node index (the file has " +
-                  num(model_.nodes.size()) + " nodes)");
+      const std::string shown = v == std::floor(v) && std::fabs(v) < 1e15
+                                    ? std::to_string(static_cast<long long>(v))
+                                    : std::to_string(v);
+      return fail(where + " is " + shown + ", not a node index (the file has " + num(model_.nodes.size()) +
+                  " nodes)");
     }
     const auto index = static_cast<std::int32_t>(v);
     for (const auto& [other, other_node] : raw_.vrm_human_bones) {

@@ -113,14 +113,16 @@ struct Candidates {
 Bone mirrored(Bone left) {
   const int i = body::index(left);
   if (left == Bone::left_eye) return Bone::right_eye;
-  if (i >= body::index(Bone::left_upper_leg) && i <= body::index(Bone::left_toes)) return static_cast<Bone>(i + 4);
+  if (i >= body::index(Bone::left_upper_leg) && i <= body::index(Bone::left_toes))
+    return static_cast<Bone>(i + 4);
   return static_cast<Bone>(i + body::index(Bone::right_shoulder) - body::index(Bone::left_shoulder));
 }
 
 const std::unordered_map<std::string, Candidates>& name_table() {
   static const std::unordered_map<std::string, Candidates> table = [] {
     std::unordered_map<std::string, Candidates> t;
-    auto centre = [&t](std::initializer_list<const char*> names, Bone a, std::optional<Bone> b = std::nullopt) {
+    auto centre = [&t](std::initializer_list<const char*> names, Bone a,
+                       std::optional<Bone> b = std::nullopt) {
       for (const char* n : names) t[n] = Candidates{false, {a, b.value_or(a)}, b ? 2 : 1};
     };
     auto sided = [&t](std::initializer_list<const char*> names, Bone left) {
@@ -153,7 +155,9 @@ const std::unordered_map<std::string, Candidates>& name_table() {
     const Finger fingers[] = {
         {{"thumb", "handthumb", "fthumb"}, Bone::left_thumb_metacarpal, {"metacarpal", "proximal", "distal"}},
         {{"index", "handindex", "findex"}, Bone::left_index_proximal, {"proximal", "intermediate", "distal"}},
-        {{"middle", "handmiddle", "fmiddle"}, Bone::left_middle_proximal, {"proximal", "intermediate", "distal"}},
+        {{"middle", "handmiddle", "fmiddle"},
+         Bone::left_middle_proximal,
+         {"proximal", "intermediate", "distal"}},
         {{"ring", "handring", "fring"}, Bone::left_ring_proximal, {"proximal", "intermediate", "distal"}},
         {{"little", "pinky", "handpinky", "fpinky", "handlittle"},
          Bone::left_little_proximal,
@@ -165,7 +169,8 @@ const std::unordered_map<std::string, Candidates>& name_table() {
         const std::string n = std::to_string(seg + 1);
         for (const char* base : f.names) {
           const std::string s(base);
-          for (const std::string& suffix : {n, "0" + n, "00" + n, std::string(f.vrm_segments[static_cast<std::size_t>(seg)])})
+          for (const std::string& suffix :
+               {n, "0" + n, "00" + n, std::string(f.vrm_segments[static_cast<std::size_t>(seg)])})
             t[s + suffix] = Candidates{true, {b, b}, 1};
         }
       }

@@ -18,8 +18,8 @@ namespace rhp::figure {
 
 struct HumanoidMap {
   std::array<std::int32_t, body::kBoneCount> joint = unmapped();  // joint index, kNone if unmapped
-  std::vector<body::Bone> missing_required;                      // in bone order
-  std::string source;  // "VRMC_vrm", "VRM 0.x", "manifest", "auto"
+  std::vector<body::Bone> missing_required;                       // in bone order
+  std::string source;                                             // "VRMC_vrm", "VRM 0.x", "manifest", "auto"
   bool vrm0_facing_minus_z = false;
 
   std::int32_t operator[](body::Bone b) const { return joint[static_cast<std::size_t>(body::index(b))]; }

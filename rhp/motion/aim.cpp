@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace rhp::motion {
@@ -29,8 +28,9 @@ glm::quat aim_local(const glm::quat& parent_model, const glm::quat& bone_model, 
   return glm::normalize(glm::conjugate(parent_model) * swing * bone_model);
 }
 
-glm::quat bend_to_reach(const glm::vec3& root_position, const glm::quat& root_rotation, const body::ModelTransform& mid,
-                        const glm::vec3& tip_position, float distance, const glm::vec3& bend_toward) {
+glm::quat bend_to_reach(const glm::vec3& root_position, const glm::quat& root_rotation,
+                        const body::ModelTransform& mid, const glm::vec3& tip_position, float distance,
+                        const glm::vec3& bend_toward) {
   const glm::vec3 to_root = root_position - mid.translation;
   const glm::vec3 to_tip = tip_position - mid.translation;
   const float a = glm::length(to_root);

@@ -31,8 +31,9 @@ glm::quat aim_local(const glm::quat& parent_model, const glm::quat& bone_model, 
 // reach. A straight chain has no bend plane of its own; it folds so the tip
 // swings toward model-space direction `bend_toward`. aim_local on the root
 // then points the tip.
-glm::quat bend_to_reach(const glm::vec3& root_position, const glm::quat& root_rotation, const body::ModelTransform& mid,
-                        const glm::vec3& tip_position, float distance, const glm::vec3& bend_toward);
+glm::quat bend_to_reach(const glm::vec3& root_position, const glm::quat& root_rotation,
+                        const body::ModelTransform& mid, const glm::vec3& tip_position, float distance,
+                        const glm::vec3& bend_toward);
 
 struct LookRotations {
   glm::quat neck{1.0f, 0.0f, 0.0f, 0.0f};

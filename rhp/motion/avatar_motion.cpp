@@ -2,9 +2,8 @@
 
 #include <array>
 #include <cmath>
-#include <optional>
-
 #include <glm/geometric.hpp>
+#include <optional>
 
 #include "rhp/motion/aim.h"
 
@@ -52,7 +51,8 @@ void AvatarMotion::aim(const ActionMotion& am, const behavior::ActionEvent& e, c
     if (s.label == symbol::Label::head_turn) {
       direction = direction_from_yaw_pitch(static_cast<float>(s.param[0]), static_cast<float>(s.param[1]));
     } else {
-      const glm::vec3 d(static_cast<float>(s.param[0]), static_cast<float>(s.param[1]), static_cast<float>(s.param[2]));
+      const glm::vec3 d(static_cast<float>(s.param[0]), static_cast<float>(s.param[1]),
+                        static_cast<float>(s.param[2]));
       if (glm::dot(d, d) < 1e-6f) return;
       direction = d;
     }
@@ -81,8 +81,8 @@ void AvatarMotion::aim(const ActionMotion& am, const behavior::ActionEvent& e, c
       const glm::vec3 tip = tip_point(*skeleton_, xf, a.tip);
       const float reach = glm::length(elbow - pivot) + glm::length(tip - elbow);
       if (distance < kReachShare * reach) {
-        const glm::quat bent = bend_to_reach(pivot, xf[body::index(a.bone)].rotation, xf[body::index(*a.elbow)],
-                                             tip, distance, kFront);
+        const glm::quat bent = bend_to_reach(pivot, xf[body::index(a.bone)].rotation,
+                                             xf[body::index(*a.elbow)], tip, distance, kFront);
         // Only the elbow's own rotation changed, so the bone chain above it is as it was.
         pose[*a.elbow] = bent;
         body::local_to_model(*skeleton_, pose, xf);
@@ -92,7 +92,8 @@ void AvatarMotion::aim(const ActionMotion& am, const behavior::ActionEvent& e, c
     const glm::vec3 tip = tip_point(*skeleton_, xf, a.tip);
     const glm::vec3 current = tip - pivot;
     if (glm::dot(current, current) < 1e-12f) return;
-    const glm::quat local = aim_local(parent_rotation(xf, a.bone), xf[body::index(a.bone)].rotation, current, to);
+    const glm::quat local =
+        aim_local(parent_rotation(xf, a.bone), xf[body::index(a.bone)].rotation, current, to);
     (void)m.aimed.push_back({a.bone, local});
     return;
   }
@@ -108,8 +109,9 @@ void AvatarMotion::aim(const ActionMotion& am, const behavior::ActionEvent& e, c
 
 Motion AvatarMotion::generate(const behavior::ActionEvent& e, const TargetLayout& layout,
                               std::span<const Fixed> mental) const {
-  RHP_ASSERT(e.action < model_->action_count(),
-             "AvatarMotion: the event's action is not in the motion model (built against another behavior model?)");
+  RHP_ASSERT(
+      e.action < model_->action_count(),
+      "AvatarMotion: the event's action is not in the motion model (built against another behavior model?)");
   const ActionMotion& am = model_->action(e.action);
   Motion m;
   m.action = e.action;
@@ -133,7 +135,8 @@ Motion AvatarMotion::generate(const behavior::ActionEvent& e, const TargetLayout
   return m;
 }
 
-void AvatarMotion::apply(const behavior::ActionEvent& e, const TargetLayout& layout, std::span<const Fixed> mental) {
+void AvatarMotion::apply(const behavior::ActionEvent& e, const TargetLayout& layout,
+                         std::span<const Fixed> mental) {
   last_push_ = buffer_.push(generate(e, layout, mental));
 }
 

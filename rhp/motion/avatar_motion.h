@@ -5,9 +5,8 @@
 // presentation only: floats are fine here, nothing of it goes back into the sim.
 #pragma once
 
-#include <span>
-
 #include <glm/vec3.hpp>
+#include <span>
 
 #include "rhp/behavior/action_event.h"
 #include "rhp/body/pose.h"
@@ -32,7 +31,8 @@ class AvatarMotion {
   // The motion generator alone: the motion for one planner event, aimed from
   // the current posture, not stored. An event whose action the model lacks is
   // a programmer error (the model was built against the planner's behavior model).
-  Motion generate(const behavior::ActionEvent& e, const TargetLayout& layout, std::span<const Fixed> mental) const;
+  Motion generate(const behavior::ActionEvent& e, const TargetLayout& layout,
+                  std::span<const Fixed> mental) const;
   // Generates the motion for one planner event and stores it in the motion
   // buffer. A target the layout does not have (participant out of range)
   // leaves the authored posture. No heap allocation.
@@ -47,7 +47,8 @@ class AvatarMotion {
   PushResult last_push() const { return last_push_; }
 
  private:
-  void aim(const ActionMotion& am, const behavior::ActionEvent& e, const TargetLayout& layout, Motion& m) const;
+  void aim(const ActionMotion& am, const behavior::ActionEvent& e, const TargetLayout& layout,
+           Motion& m) const;
 
   const MotionModel* model_;
   const body::Skeleton* skeleton_;

@@ -29,9 +29,7 @@ float evaluate_timing(const Bezier& f, double s) { return evaluate(f, static_cas
 
 }  // namespace
 
-MotionBuffer::MotionBuffer(const body::Pose& initial) : posture_(initial) {
-  part_free_.fill(-kForever);
-}
+MotionBuffer::MotionBuffer(const body::Pose& initial) : posture_(initial) { part_free_.fill(-kForever); }
 
 std::size_t MotionBuffer::entry_count() const {
   return channels_.empty() ? 0 : static_cast<std::size_t>(channels_[channels_.size() - 1].entry) + 1;
@@ -221,7 +219,8 @@ PushResult MotionBuffer::push(const Motion& m) {
     for (std::size_t i = 0; i < channels_.size(); ++i) {
       const MotionChannel& c = channels_[i];
       if (!c.playing || !c.parts.intersects(m.parts)) continue;
-      if (c.motion.action == m.action && c.motion.phase == behavior::Phase::outward && own == channels_.size()) {
+      if (c.motion.action == m.action && c.motion.phase == behavior::Phase::outward &&
+          own == channels_.size()) {
         own = i;
       } else {
         others = true;

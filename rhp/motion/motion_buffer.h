@@ -57,17 +57,15 @@ struct MotionChannel {
   std::uint32_t serial = 0;  // push order
   std::uint8_t entry = 0;    // 0 = the head, playing; 1.. = waiting
   bool playing = false;
-  double start_tick = 0.0;   // when it started (playing only)
-  body::PartMask parts;      // parts it holds; a homeward loses parts to the outward fused over it
-  body::BoneMask bones = 0;  // bones it writes (playing only)
-  body::BoneMask fused = 0;  // outward: bones blended from the homeward's posture toward its own
-  body::BoneMask lent = 0;   // homeward: bones it drives only as the other side of a fusion
+  double start_tick = 0.0;        // when it started (playing only)
+  body::PartMask parts;           // parts it holds; a homeward loses parts to the outward fused over it
+  body::BoneMask bones = 0;       // bones it writes (playing only)
+  body::BoneMask fused = 0;       // outward: bones blended from the homeward's posture toward its own
+  body::BoneMask lent = 0;        // homeward: bones it drives only as the other side of a fusion
   body::BoneMask hold_bones = 0;  // bones its hold loop writes (playing only)
 
   // The tick its clip ends (start + D - 1); a looping hold goes on after it.
-  double clip_end() const {
-    return start_tick + (motion.duration_ticks > 1 ? motion.duration_ticks - 1 : 0);
-  }
+  double clip_end() const { return start_tick + (motion.duration_ticks > 1 ? motion.duration_ticks - 1 : 0); }
   bool loops() const { return motion.hold != nullptr; }
 };
 

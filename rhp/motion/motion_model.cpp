@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <utility>
-
 #include <glm/geometric.hpp>
+#include <utility>
 
 #include "rhp/json/json_reader.h"
 
@@ -56,8 +55,9 @@ bool numbers(json::Reader& p, const Json& j, const std::string& where, std::arra
 bool parse_rotation(json::Reader& p, const Json& j, const std::string& where, std::array<double, 4>& out) {
   if (j.is_array()) return numbers<4>(p, j, where, out);
   if (!j.is_object()) {
-    return p.error_at(where, "must be a quaternion [x, y, z, w], {\"axis\": [x, y, z], \"deg\": a} or "
-                             "{\"euler_deg\": [x, y, z]}");
+    return p.error_at(where,
+                      "must be a quaternion [x, y, z, w], {\"axis\": [x, y, z], \"deg\": a} or "
+                      "{\"euler_deg\": [x, y, z]}");
   }
   if (j.contains("euler_deg")) {
     if (!p.only_keys(j, where, {"euler_deg"})) return false;
@@ -65,11 +65,12 @@ bool parse_rotation(json::Reader& p, const Json& j, const std::string& where, st
     if (!numbers<3>(p, j["euler_deg"], where + "/euler_deg", e)) return false;
     for (std::size_t i = 0; i < 3; ++i) {
       if (!std::isfinite(e[i]) || std::fabs(e[i]) > 3600.0) {
-        return p.error_at(where + "/euler_deg/" + std::to_string(i), "angle must be finite, within +-3600 degrees");
+        return p.error_at(where + "/euler_deg/" + std::to_string(i),
+                          "angle must be finite, within +-3600 degrees");
       }
     }
-    const glm::quat q = from_euler_degrees(glm::vec3(static_cast<float>(e[0]), static_cast<float>(e[1]),
-                                                     static_cast<float>(e[2])));
+    const glm::quat q = from_euler_degrees(
+        glm::vec3(static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2])));
     out = {q.x, q.y, q.z, q.w};
     return true;
   }
@@ -81,7 +82,8 @@ bool parse_rotation(json::Reader& p, const Json& j, const std::string& where, st
   double d = 0.0;
   if (!numbers<3>(p, *axis, where + "/axis", a) || !p.number(*deg, where + "/deg", d)) return false;
   const double len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  if (!std::isfinite(len) || len < 1e-9) return p.error_at(where + "/axis", "axis must be finite and non-zero");
+  if (!std::isfinite(len) || len < 1e-9)
+    return p.error_at(where + "/axis", "axis must be finite and non-zero");
   if (!std::isfinite(d) || std::fabs(d) > 3600.0) {
     return p.error_at(where + "/deg", "angle must be finite, within +-3600 degrees");
   }
@@ -115,8 +117,10 @@ bool parse_timing(json::Reader& p, const Json& j, const std::string& where, std:
       std::string_view name;
       Bezier curve;
     };
-    constexpr Named kNamed[] = {{"linear", Bezier::linear()},   {"ease", Bezier::ease()},
-                                {"ease-in", Bezier::ease_in()}, {"ease-out", Bezier::ease_out()},
+    constexpr Named kNamed[] = {{"linear", Bezier::linear()},
+                                {"ease", Bezier::ease()},
+                                {"ease-in", Bezier::ease_in()},
+                                {"ease-out", Bezier::ease_out()},
                                 {"ease-in-out", Bezier::ease_in_out()}};
     for (const Named& n : kNamed) {
       if (n.name == name) {
@@ -317,8 +321,11 @@ class MotionModelBuilder {
     body::BoneMask seen = 0;
     for (const RawRotation& r : raw_.neutral) {
       const auto bone = body::bone_from_vrm_name(r.bone);
-      if (!bone) return err(r.where, "unknown bone " + in_quotes(r.bone) + " (VRM humanoid names, e.g. \"rightUpperArm\")");
-      if ((seen & body::bone_bit(*bone)) != 0) return err(r.where, "bone " + in_quotes(r.bone) + " given twice");
+      if (!bone)
+        return err(r.where,
+                   "unknown bone " + in_quotes(r.bone) + " (VRM humanoid names, e.g. \"rightUpperArm\")");
+      if ((seen & body::bone_bit(*bone)) != 0)
+        return err(r.where, "bone " + in_quotes(r.bone) + " given twice");
       seen |= body::bone_bit(*bone);
       glm::quat q;
       if (!rotation(r, q)) return error_;
@@ -341,8 +348,9 @@ class MotionModelBuilder {
       timed[k] = true;
       for (std::size_t i = 0; i < 4; ++i) {
         if (!(std::fabs(t.offset[i]) <= kMaxMentalOffset)) {
-          return err(t.where + "/" + std::to_string(i),
-                     "offset " + number_text(t.offset[i]) + " is outside -1..1 (a control point lives in 0..1)");
+          return err(
+              t.where + "/" + std::to_string(i),
+              "offset " + number_text(t.offset[i]) + " is outside -1..1 (a control point lives in 0..1)");
         }
       }
       m.mental_timing_[k] = {static_cast<float>(t.offset[0]), static_cast<float>(t.offset[1]),
@@ -392,8 +400,8 @@ class MotionModelBuilder {
     for (double c : r.xyzw) {
       scale = std::max(scale, std::fabs(c));
       if (!std::isfinite(c)) {
-        return err_false(r.where, "quaternion [" + number_text(r.xyzw[0]) + ", " + number_text(r.xyzw[1]) + ", " +
-                                      number_text(r.xyzw[2]) + ", " + number_text(r.xyzw[3]) +
+        return err_false(r.where, "quaternion [" + number_text(r.xyzw[0]) + ", " + number_text(r.xyzw[1]) +
+                                      ", " + number_text(r.xyzw[2]) + ", " + number_text(r.xyzw[3]) +
                                       "] is not finite");
       }
     }
@@ -402,8 +410,8 @@ class MotionModelBuilder {
     std::array<double, 4> v{};
     for (std::size_t i = 0; i < 4; ++i) v[i] = r.xyzw[i] / scale;
     const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-    out = glm::quat(static_cast<float>(v[3] / len), static_cast<float>(v[0] / len), static_cast<float>(v[1] / len),
-                    static_cast<float>(v[2] / len));
+    out = glm::quat(static_cast<float>(v[3] / len), static_cast<float>(v[0] / len),
+                    static_cast<float>(v[1] / len), static_cast<float>(v[2] / len));
     return true;
   }
 
@@ -415,7 +423,8 @@ class MotionModelBuilder {
                                     " is outside 0..1 (f must be monotone from 0 to 1)");
       }
     }
-    out = {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), static_cast<float>(c[3])};
+    out = {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
+           static_cast<float>(c[3])};
     return true;
   }
 
@@ -442,10 +451,12 @@ class MotionModelBuilder {
       const auto tip = aim_bone(raw.tip, w + "/point/tip");
       if (!tip) return false;
       if (!bone_in(outward, *bone)) {
-        return err_false(w + "/point/bone", "bone " + in_quotes(raw.bone) + " is not driven by the outward motion");
+        return err_false(w + "/point/bone",
+                         "bone " + in_quotes(raw.bone) + " is not driven by the outward motion");
       }
       if (!is_ancestor(*bone, *tip)) {
-        return err_false(w + "/point/tip", "bone " + in_quotes(raw.tip) + " is not below " + in_quotes(raw.bone));
+        return err_false(w + "/point/tip",
+                         "bone " + in_quotes(raw.tip) + " is not below " + in_quotes(raw.bone));
       }
       aim.kind = Aim::Kind::point;
       aim.bone = *bone;
@@ -458,9 +469,8 @@ class MotionModelBuilder {
                            "bone " + in_quotes(raw.elbow) + " is not driven by the outward motion");
         }
         if (!is_ancestor(*bone, *elbow) || !is_ancestor(*elbow, *tip)) {
-          return err_false(w + "/point/elbow",
-                           "bone " + in_quotes(raw.elbow) + " is not between " + in_quotes(raw.bone) + " and " +
-                               in_quotes(raw.tip));
+          return err_false(w + "/point/elbow", "bone " + in_quotes(raw.elbow) + " is not between " +
+                                                   in_quotes(raw.bone) + " and " + in_quotes(raw.tip));
         }
         aim.elbow = *elbow;
       }
@@ -469,7 +479,8 @@ class MotionModelBuilder {
     const auto head = aim_bone(raw.head, w + "/look/head");
     if (!head) return false;
     if (!bone_in(outward, *head)) {
-      return err_false(w + "/look/head", "bone " + in_quotes(raw.head) + " is not driven by the outward motion");
+      return err_false(w + "/look/head",
+                       "bone " + in_quotes(raw.head) + " is not driven by the outward motion");
     }
     aim.kind = Aim::Kind::look;
     aim.head = *head;
@@ -477,15 +488,18 @@ class MotionModelBuilder {
       const auto neck = aim_bone(raw.neck, w + "/look/neck");
       if (!neck) return false;
       if (body::parent(*head) != neck) {
-        return err_false(w + "/look/neck", "bone " + in_quotes(raw.neck) + " is not the parent of " + in_quotes(raw.head));
+        return err_false(w + "/look/neck",
+                         "bone " + in_quotes(raw.neck) + " is not the parent of " + in_quotes(raw.head));
       }
       if (!bone_in(outward, *neck)) {
-        return err_false(w + "/look/neck", "bone " + in_quotes(raw.neck) + " is not driven by the outward motion");
+        return err_false(w + "/look/neck",
+                         "bone " + in_quotes(raw.neck) + " is not driven by the outward motion");
       }
       aim.neck = *neck;
     }
     if (!(raw.neck_share >= 0.0 && raw.neck_share <= 1.0)) {
-      return err_false(w + "/look/neck_share", "neck_share " + number_text(raw.neck_share) + " is outside 0..1");
+      return err_false(w + "/look/neck_share",
+                       "neck_share " + number_text(raw.neck_share) + " is outside 0..1");
     }
     aim.neck_share = aim.neck ? static_cast<float>(raw.neck_share) : 0.0f;
     return true;
@@ -514,7 +528,8 @@ class MotionModelBuilder {
       const std::string name(body::vrm_name(c.bone));
       const BoneChannel* o = outward.channel(c.bone);
       if (o == nullptr) {
-        return err_false(raw.where, "the hold drives bone " + in_quotes(name) + ", which the outward does not");
+        return err_false(raw.where,
+                         "the hold drives bone " + in_quotes(name) + ", which the outward does not");
       }
       const auto hk = hold.keys(c);
       const auto ok = outward.keys(*o);
@@ -526,15 +541,16 @@ class MotionModelBuilder {
       }
       const float loop_gap = angle_between(hk[hk.size() - 1].segment.start, hk[0].segment.start) * kRadToDeg;
       if (loop_gap > kLoopToleranceDegrees) {
-        return err_false(raw.where, "bone " + in_quotes(name) + " ends the hold loop " + number_text(loop_gap) +
-                                        " degrees from where it starts (at most " +
+        return err_false(raw.where, "bone " + in_quotes(name) + " ends the hold loop " +
+                                        number_text(loop_gap) + " degrees from where it starts (at most " +
                                         number_text(kLoopToleranceDegrees) + ")");
       }
     }
     return true;
   }
 
-  bool build_clip(const RawMotionModel::RawMotion& raw, Role role, const behavior::Action& action, MotionClip& clip) {
+  bool build_clip(const RawMotionModel::RawMotion& raw, Role role, const behavior::Action& action,
+                  MotionClip& clip) {
     const std::string& w = raw.where;
     if (raw.frames < 2 || raw.frames > kMaxMotionFrames) {
       return err_false(w + "/frames", "frames " + std::to_string(raw.frames) + " is outside 2.." +
@@ -552,13 +568,13 @@ class MotionModelBuilder {
     for (std::size_t i = 0; i < raw.keys.size(); ++i) {
       const auto& k = raw.keys[i];
       if (i == 0 && k.frame != 0) {
-        return err_false(k.where + "/frame", "the first key is at frame " + std::to_string(k.frame) +
-                                                 "; it must be at frame 0");
+        return err_false(k.where + "/frame",
+                         "the first key is at frame " + std::to_string(k.frame) + "; it must be at frame 0");
       }
       if (i > 0 && k.frame <= raw.keys[i - 1].frame) {
-        return err_false(k.where + "/frame", "frame " + std::to_string(k.frame) + " is not after the previous key's " +
-                                                 std::to_string(raw.keys[i - 1].frame) +
-                                                 " (frames must increase strictly)");
+        return err_false(k.where + "/frame",
+                         "frame " + std::to_string(k.frame) + " is not after the previous key's " +
+                             std::to_string(raw.keys[i - 1].frame) + " (frames must increase strictly)");
       }
       if (k.frame > last) {
         return err_false(k.where + "/frame", "frame " + std::to_string(k.frame) + " is past the last frame " +
@@ -585,12 +601,15 @@ class MotionModelBuilder {
       for (const RawRotation& r : k.bones) {
         const auto bone = body::bone_from_vrm_name(r.bone);
         if (!bone) {
-          return err_false(r.where, "unknown bone " + in_quotes(r.bone) + " (VRM humanoid names, e.g. \"rightUpperArm\")");
+          return err_false(
+              r.where, "unknown bone " + in_quotes(r.bone) + " (VRM humanoid names, e.g. \"rightUpperArm\")");
         }
-        if ((in_key & body::bone_bit(*bone)) != 0) return err_false(r.where, "bone " + in_quotes(r.bone) + " given twice");
+        if ((in_key & body::bone_bit(*bone)) != 0)
+          return err_false(r.where, "bone " + in_quotes(r.bone) + " given twice");
         in_key |= body::bone_bit(*bone);
         if ((allowed & body::bone_bit(*bone)) == 0) {
-          return err_false(r.where, "bone " + in_quotes(r.bone) + " (" + std::string(body::part_name(body::part_of(*bone))) +
+          return err_false(r.where, "bone " + in_quotes(r.bone) + " (" +
+                                        std::string(body::part_name(body::part_of(*bone))) +
                                         ") is not in the parts of action " + in_quotes(action.name) + " (" +
                                         body::to_string(action.parts) + ")");
         }

@@ -51,7 +51,7 @@ struct RawMotionModel {
   std::vector<RawRotation> neutral;
   struct RawMentalTiming {
     std::string where;
-    std::string parameter;  // a mental parameter of the behavior model
+    std::string parameter;           // a mental parameter of the behavior model
     std::array<double, 4> offset{};  // dx1, dy1, dx2, dy2 per unit of the parameter
   };
   std::vector<RawMentalTiming> mental_timing;
@@ -144,7 +144,7 @@ struct Aim {
 struct ActionMotion {
   std::string name;
   MotionClip outward;
-  MotionClip homeward;  // drives every bone of the action's parts, ending at neutral by default
+  MotionClip homeward;             // drives every bone of the action's parts, ending at neutral by default
   std::optional<MotionClip> hold;  // loops from the end of the outward until the homeward
   Aim aim;
 };

@@ -1,7 +1,6 @@
 #include "rhp/motion/quaternion_interp.h"
 
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace rhp::motion {
@@ -33,9 +32,9 @@ glm::quat blend(const glm::quat& from, const glm::quat& to, float t) {
   // last is scaled by 1 + µ so the truncation error is spread over [0, π/2].
   constexpr float kOnePlusMu = 1.85298109f;
   constexpr float kU[8] = {1.0f / (1 * 3),  1.0f / (2 * 5),  1.0f / (3 * 7),  1.0f / (4 * 9),
-                          1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
+                           1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
   constexpr float kV[8] = {1.0f / 3,  2.0f / 5,  3.0f / 7,  4.0f / 9,
-                          5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8.0f / 17.0f};
+                           5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8.0f / 17.0f};
   const float xm1 = x - 1.0f;
   const float d = 1.0f - t;
   const float t2 = t * t;

@@ -28,10 +28,13 @@ namespace detail {
 // comes back bit-exact at its own frame.
 inline void sin_cos_quarter(float a, float& s, float& c) {
   const float a2 = a * a;
-  s = a * (1.0f + a2 * (-1.0f / 6.0f + a2 * (1.0f / 120.0f + a2 * (-1.0f / 5040.0f +
-                                          a2 * (1.0f / 362880.0f + a2 * (-1.0f / 39916800.0f))))));
-  c = 1.0f + a2 * (-0.5f + a2 * (1.0f / 24.0f + a2 * (-1.0f / 720.0f + a2 * (1.0f / 40320.0f +
-                                  a2 * (-1.0f / 3628800.0f + a2 * (1.0f / 479001600.0f))))));
+  s = a * (1.0f + a2 * (-1.0f / 6.0f +
+                        a2 * (1.0f / 120.0f + a2 * (-1.0f / 5040.0f +
+                                                    a2 * (1.0f / 362880.0f + a2 * (-1.0f / 39916800.0f))))));
+  c = 1.0f +
+      a2 * (-0.5f + a2 * (1.0f / 24.0f + a2 * (-1.0f / 720.0f +
+                                               a2 * (1.0f / 40320.0f + a2 * (-1.0f / 3628800.0f +
+                                                                             a2 * (1.0f / 479001600.0f))))));
 }
 }  // namespace detail
 

@@ -62,9 +62,9 @@ std::size_t encoded_size(const Symbol& s) {
 }
 
 void encode_symbols(std::span<const Symbol> symbols, BinaryWriter& w) {
-  RHP_ASSERT(symbols.size() <= kMaxSymbolsPerMessage,
-             "encode_symbols: " + std::to_string(symbols.size()) + " symbols, the cap is " +
-                 std::to_string(kMaxSymbolsPerMessage));
+  RHP_ASSERT(symbols.size() <= kMaxSymbolsPerMessage, "encode_symbols: " + std::to_string(symbols.size()) +
+                                                          " symbols, the cap is " +
+                                                          std::to_string(kMaxSymbolsPerMessage));
   w.u8(kSymbolCodecVersion);
   w.varuint(symbols.size());
   for (const Symbol& s : symbols) {
@@ -78,10 +78,18 @@ void encode_symbols(std::span<const Symbol> symbols, BinaryWriter& w) {
     for (int i = 0; i < lay.count; ++i) {
       const std::int16_t v = s.param[i];
       switch (lay.width[i]) {
-        case Width::u8: w.u8(static_cast<std::uint8_t>(v)); break;
-        case Width::i8: w.i8(static_cast<std::int8_t>(v)); break;
-        case Width::i16: w.i16(v); break;
-        case Width::u16: w.u16(static_cast<std::uint16_t>(v)); break;
+        case Width::u8:
+          w.u8(static_cast<std::uint8_t>(v));
+          break;
+        case Width::i8:
+          w.i8(static_cast<std::int8_t>(v));
+          break;
+        case Width::i16:
+          w.i16(v);
+          break;
+        case Width::u16:
+          w.u16(static_cast<std::uint16_t>(v));
+          break;
       }
     }
   }
@@ -121,12 +129,20 @@ Status decode_symbols(BinaryReader& r, SymbolList& out) {
     const Layout lay = layout(s.label, s.form);
     for (int i = 0; i < lay.count; ++i) {
       switch (lay.width[i]) {
-        case Width::u8: s.param[i] = r.u8(); break;
+        case Width::u8:
+          s.param[i] = r.u8();
+          break;
         // Sign extension is the point: direction components are signed bytes.
-        case Width::i8: s.param[i] = r.i8(); break;  // NOLINT(bugprone-signed-char-misuse)
-        case Width::i16: s.param[i] = r.i16(); break;
+        case Width::i8:
+          s.param[i] = r.i8();
+          break;  // NOLINT(bugprone-signed-char-misuse)
+        case Width::i16:
+          s.param[i] = r.i16();
+          break;
         // Out-of-range tokens land negative and validate() refuses them.
-        case Width::u16: s.param[i] = static_cast<std::int16_t>(r.u16()); break;
+        case Width::u16:
+          s.param[i] = static_cast<std::int16_t>(r.u16());
+          break;
       }
     }
     if (!r.ok()) return refuse();

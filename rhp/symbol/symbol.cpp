@@ -38,7 +38,9 @@ int used_params(Label l, TargetForm f) {
   return 0;
 }
 
-std::string in_label(Label l, const std::string& reason) { return std::string(label_name(l)) + ": " + reason; }
+std::string in_label(Label l, const std::string& reason) {
+  return std::string(label_name(l)) + ": " + reason;
+}
 
 std::string join(const Symbol& s, int n) {
   std::string out;
@@ -64,8 +66,10 @@ std::string_view form_name(TargetForm f) { return known(f) ? kFormNames[static_c
 
 std::string_view side_name(Side s) {
   switch (s) {
-    case Side::left: return "left";
-    case Side::right: return "right";
+    case Side::left:
+      return "left";
+    case Side::right:
+      return "right";
   }
   return "unknown";
 }
@@ -201,8 +205,8 @@ Status validate(const Symbol& s) {
   const int used = used_params(l, s.form);
   for (int i = used; i < 4; ++i) {
     if (s.param[i] != 0) {
-      return fail(in_label(l, "unused parameter " + std::to_string(i) + " is " + std::to_string(s.param[i]) +
-                                  ", must be 0"));
+      return fail(in_label(
+          l, "unused parameter " + std::to_string(i) + " is " + std::to_string(s.param[i]) + ", must be 0"));
     }
   }
   const auto& p = s.param;

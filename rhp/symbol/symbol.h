@@ -18,7 +18,14 @@ using ParticipantId = std::uint8_t;
 inline constexpr int kMaxParticipants = 16;
 
 enum class Label : std::uint8_t {
-  pointing, hands_up, raise_hand, head_turn, walking, folding_arms, hand_to_waist, say,
+  pointing,
+  hands_up,
+  raise_hand,
+  head_turn,
+  walking,
+  folding_arms,
+  hand_to_waist,
+  say,
 };
 inline constexpr int kLabelCount = 8;
 

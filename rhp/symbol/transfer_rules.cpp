@@ -24,7 +24,8 @@ constexpr std::array<std::string_view, kParameterCount> kParameterNames = {
 // replaced rather than thrown on. The root is "(root)", and an unknown key is
 // named at its object.
 constexpr std::size_t kMaxQuotedLength = 64;
-constexpr json::MessageStyle kStyle{"(root)", kMaxQuotedLength, json::UnknownKeyAt::object, json::Quoting::json};
+constexpr json::MessageStyle kStyle{"(root)", kMaxQuotedLength, json::UnknownKeyAt::object,
+                                    json::Quoting::json};
 
 // The parts a parameter's receiver synthesises motion for. Sending the
 // parameter while such a part travels raw would have two sources drive one
@@ -50,9 +51,8 @@ std::string parameter_list(Label l) {
 
 bool valid_situation_name(std::string_view name) {
   if (name.empty() || name.size() > kMaxSituationNameLength) return false;
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-  });
+  return std::all_of(name.begin(), name.end(),
+                     [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
 }
 
 // ---- JSON → Raw ----
@@ -74,7 +74,8 @@ class DuplicateKeyFinder {
       case Json::parse_event_t::key: {
         Frame& top = frames_.back();
         const auto& key = parsed.get_ref<const std::string&>();
-        if (!top.keys.insert(key).second && !found_) found_ = pointer() + ": duplicate key " + kStyle.quote(key);
+        if (!top.keys.insert(key).second && !found_)
+          found_ = pointer() + ": duplicate key " + kStyle.quote(key);
         top.key = key;
         break;
       }
@@ -154,7 +155,8 @@ class RawParser {
     if (!description(j, where)) return false;
     const std::string symbols_at = kStyle.child(where, "symbols");
     const Json& symbols = j["symbols"];
-    if (!symbols.is_object()) return p_.error_at(symbols_at, "must be an object (symbol label -> parameters sent)");
+    if (!symbols.is_object())
+      return p_.error_at(symbols_at, "must be an object (symbol label -> parameters sent)");
     for (const auto& [label, params] : symbols.items()) {
       RawTransferRules::RawSymbolRule rule;
       rule.label = label;
@@ -167,10 +169,12 @@ class RawParser {
       if (!object(raw, raw_at, {"parts", "rate_divisor"})) return false;
       const Json* parts = p_.member(raw, "parts", raw_at, kRequired);
       if (parts == nullptr || !strings(*parts, kStyle.child(raw_at, "parts"), out.raw_parts)) return false;
-      if (!p_.integer_member(raw, "rate_divisor", raw_at, out.raw_rate_divisor, json::kOptional)) return false;
+      if (!p_.integer_member(raw, "rate_divisor", raw_at, out.raw_rate_divisor, json::kOptional))
+        return false;
       // Said here, where the shape is known: an empty "raw" is a file mistake.
       if (out.raw_parts.empty()) {
-        return p_.error_at(kStyle.child(raw_at, "parts"), "is empty; leave out \"raw\" when no part travels raw");
+        return p_.error_at(kStyle.child(raw_at, "parts"),
+                           "is empty; leave out \"raw\" when no part travels raw");
       }
     }
     return true;
@@ -210,8 +214,9 @@ class TransferRulesBuilder {
       return kStyle.error_at(src, "/version", json::unsupported_version(raw.version, kTransferRulesVersion));
     }
     if (raw.situations.size() > kMaxSituations) {
-      return kStyle.error_at(src, "/situations", std::to_string(raw.situations.size()) +
-                                              " situations, the limit is " + std::to_string(kMaxSituations));
+      return kStyle.error_at(src, "/situations",
+                             std::to_string(raw.situations.size()) + " situations, the limit is " +
+                                 std::to_string(kMaxSituations));
     }
     TransferRules rules;
     rules.source_ = src;
@@ -221,14 +226,16 @@ class TransferRulesBuilder {
       Situation s;
       if (!valid_situation_name(rs.name)) {
         return kStyle.error_at(src, kStyle.child(where, "name"),
-                        "situation name " + kStyle.quote(rs.name) + " must be 1.." +
-                            std::to_string(kMaxSituationNameLength) + " characters of a-z, 0-9 and _");
+                               "situation name " + kStyle.quote(rs.name) + " must be 1.." +
+                                   std::to_string(kMaxSituationNameLength) + " characters of a-z, 0-9 and _");
       }
       for (std::size_t k = 0; k < i; ++k) {
         if (raw.situations[k].name == rs.name) {
-          const auto& first = raw.situations[k].where.empty() ? kStyle.child("/situations", k) : raw.situations[k].where;
-          return kStyle.error_at(src, kStyle.child(where, "name"),
-                          "duplicate situation " + kStyle.quote(rs.name) + " (first at " + first + ")");
+          const auto& first =
+              raw.situations[k].where.empty() ? kStyle.child("/situations", k) : raw.situations[k].where;
+          return kStyle.error_at(
+              src, kStyle.child(where, "name"),
+              "duplicate situation " + kStyle.quote(rs.name) + " (first at " + first + ")");
         }
       }
       s.name_ = rs.name;
@@ -237,17 +244,20 @@ class TransferRulesBuilder {
         const std::string part_at = kStyle.child(kStyle.child(kStyle.child(where, "raw"), "parts"), k);
         const auto part = body::part_from_name(rs.raw_parts[k]);
         if (!part) {
-          return kStyle.error_at(src, part_at, "unknown body part " + kStyle.quote(rs.raw_parts[k]) + " (body parts: " +
-                                            body::to_string(body::PartMask::all()) + ")");
+          return kStyle.error_at(src, part_at,
+                                 "unknown body part " + kStyle.quote(rs.raw_parts[k]) +
+                                     " (body parts: " + body::to_string(body::PartMask::all()) + ")");
         }
         if (s.raw_parts_.contains(*part)) {
-          return kStyle.error_at(src, part_at, "body part " + kStyle.quote(rs.raw_parts[k]) + " listed twice");
+          return kStyle.error_at(src, part_at,
+                                 "body part " + kStyle.quote(rs.raw_parts[k]) + " listed twice");
         }
         s.raw_parts_ = s.raw_parts_ | body::PartMask{*part};
       }
       if (rs.raw_rate_divisor < 1 || rs.raw_rate_divisor > kMaxRawRateDivisor) {
-        return kStyle.error_at(src, kStyle.child(kStyle.child(where, "raw"), "rate_divisor"),
-                        std::to_string(rs.raw_rate_divisor) + " is outside 1.." + std::to_string(kMaxRawRateDivisor));
+        return kStyle.error_at(
+            src, kStyle.child(kStyle.child(where, "raw"), "rate_divisor"),
+            std::to_string(rs.raw_rate_divisor) + " is outside 1.." + std::to_string(kMaxRawRateDivisor));
       }
       // Without raw parts the divisor means nothing; keep the canonical form unique.
       s.raw_rate_divisor_ = s.raw_parts_.empty() ? 1 : static_cast<int>(rs.raw_rate_divisor);
@@ -256,26 +266,33 @@ class TransferRulesBuilder {
       for (const auto& rule : rs.symbols) {
         const std::string label_at = kStyle.child(symbols_at, rule.label);
         const auto label = label_from_name(rule.label);
-        if (!label) return kStyle.error_at(src, symbols_at, "unknown symbol label " + kStyle.quote(rule.label));
-        if (s.sends(*label)) return kStyle.error_at(src, symbols_at, "symbol label " + kStyle.quote(rule.label) + " listed twice");
+        if (!label)
+          return kStyle.error_at(src, symbols_at, "unknown symbol label " + kStyle.quote(rule.label));
+        if (s.sends(*label))
+          return kStyle.error_at(src, symbols_at,
+                                 "symbol label " + kStyle.quote(rule.label) + " listed twice");
         s.sent_labels_ = static_cast<std::uint8_t>(s.sent_labels_ | Situation::label_bit(*label));
         ParameterMask mask = 0;
         for (std::size_t k = 0; k < rule.parameters.size(); ++k) {
           const std::string param_at = kStyle.child(label_at, k);
           const auto param = parameter_from_name(rule.parameters[k]);
           if (!param || !has_parameter(*label, *param)) {
-            return kStyle.error_at(src, param_at, "unknown parameter " + kStyle.quote(rule.parameters[k]) + " for " +
-                                               rule.label + " (" + rule.label + " has: " + parameter_list(*label) +
-                                               ")");
+            return kStyle.error_at(src, param_at,
+                                   "unknown parameter " + kStyle.quote(rule.parameters[k]) + " for " +
+                                       rule.label + " (" + rule.label + " has: " + parameter_list(*label) +
+                                       ")");
           }
           if ((mask & parameter_bit(*param)) != 0) {
-            return kStyle.error_at(src, param_at, "parameter " + kStyle.quote(rule.parameters[k]) + " listed twice");
+            return kStyle.error_at(src, param_at,
+                                   "parameter " + kStyle.quote(rule.parameters[k]) + " listed twice");
           }
           const body::PartMask clash = synthesised_parts(*label, *param) & s.raw_parts_;
           if (!clash.empty()) {
-            return kStyle.error_at(src, param_at,
-                            rule.label + " " + kStyle.quote(rule.parameters[k]) + " synthesises " + body::to_string(clash) +
-                                ", which this situation sends raw; withhold it or send those parts as symbols");
+            return kStyle.error_at(
+                src, param_at,
+                rule.label + " " + kStyle.quote(rule.parameters[k]) + " synthesises " +
+                    body::to_string(clash) +
+                    ", which this situation sends raw; withhold it or send those parts as symbols");
           }
           mask = static_cast<ParameterMask>(mask | parameter_bit(*param));
         }
@@ -391,10 +408,9 @@ Expected<RawTransferRules> parse_transfer_rules(std::string_view json_text, std:
     // No depth cap, as before: a rules file's values are at most five deep, so
     // the reader refuses any deeper document, and nlohmann parses and frees
     // documents without recursion.
-    const auto e = json::parse(json_text, json::kUnlimitedDepth, root,
-                               [&](int, Json::parse_event_t event, Json& parsed) {
-                                 return duplicates.on_event(event, parsed);
-                               });
+    const auto e = json::parse(
+        json_text, json::kUnlimitedDepth, root,
+        [&](int, Json::parse_event_t event, Json& parsed) { return duplicates.on_event(event, parsed); });
     if (e && e->kind == json::SyntaxError::Kind::out_of_range) {
       // A value the library refuses (a number overflow) has always been
       // reported in the library's full words.
@@ -446,7 +462,8 @@ std::string to_json(const TransferRules& rules) {
       if (!s.sends(label)) continue;
       Json params = Json::array();
       for (int p = 0; p < kParameterCount; ++p) {
-        if (s.sends(label, static_cast<Parameter>(p))) params.push_back(parameter_name(static_cast<Parameter>(p)));
+        if (s.sends(label, static_cast<Parameter>(p)))
+          params.push_back(parameter_name(static_cast<Parameter>(p)));
       }
       symbols[std::string(label_name(label))] = std::move(params);
     }

@@ -35,7 +35,9 @@ std::string_view parameter_name(Parameter p);
 std::optional<Parameter> parameter_from_name(std::string_view name);
 // Whether `p` is one of label `l`'s withholdable parameters (the table above).
 bool has_parameter(Label l, Parameter p);
-constexpr ParameterMask parameter_bit(Parameter p) { return static_cast<ParameterMask>(1u << static_cast<int>(p)); }
+constexpr ParameterMask parameter_bit(Parameter p) {
+  return static_cast<ParameterMask>(1u << static_cast<int>(p));
+}
 
 inline constexpr int kTransferRulesVersion = 1;
 inline constexpr std::size_t kMaxSituations = 32;
@@ -49,7 +51,9 @@ class Situation {
  public:
   const std::string& name() const { return name_; }
   bool sends(Label l) const { return (sent_labels_ & label_bit(l)) != 0; }
-  bool sends(Label l, Parameter p) const { return sends(l) && (parameters_[index(l)] & parameter_bit(p)) != 0; }
+  bool sends(Label l, Parameter p) const {
+    return sends(l) && (parameters_[index(l)] & parameter_bit(p)) != 0;
+  }
   ParameterMask parameters(Label l) const { return parameters_[index(l)]; }
   // Body parts whose captured motion travels raw (paper: dance training sends legs raw).
   body::PartMask raw_parts() const { return raw_parts_; }

@@ -22,11 +22,18 @@ using rhp::symbol::Symbol;
 
 // A few symbols of every label, so any trigger the model has gets exercised.
 const std::vector<Symbol>& symbols() {
-  static const std::vector<Symbol> kSymbols = {
-      Symbol::pointing_at(1),        Symbol::hands_up(),           Symbol::raise_hand(Side::left),
-      Symbol::raise_hand(Side::right), Symbol::head_turn_to(2),    Symbol::walking(10, 0, 20, 0),
-      Symbol::folding_arms(),        Symbol::hand_to_waist(Side::left), Symbol::hand_to_waist(Side::right),
-      Symbol::say(3),                Symbol::pointing_at(2),       Symbol::walking(30, 0, 20, 0)};
+  static const std::vector<Symbol> kSymbols = {Symbol::pointing_at(1),
+                                               Symbol::hands_up(),
+                                               Symbol::raise_hand(Side::left),
+                                               Symbol::raise_hand(Side::right),
+                                               Symbol::head_turn_to(2),
+                                               Symbol::walking(10, 0, 20, 0),
+                                               Symbol::folding_arms(),
+                                               Symbol::hand_to_waist(Side::left),
+                                               Symbol::hand_to_waist(Side::right),
+                                               Symbol::say(3),
+                                               Symbol::pointing_at(2),
+                                               Symbol::walking(30, 0, 20, 0)};
   return kSymbols;
 }
 
@@ -39,7 +46,8 @@ void run_planner(const rhp::behavior::BehaviorModel& model, std::uint64_t seed) 
     in.clear();
     // Busy for a while, then idle so spontaneous actions get planned too.
     if (tick < 200 && tick % 5 == 0) in.push_back(all[static_cast<std::size_t>(tick / 5) % all.size()]);
-    if (tick < 200 && tick % 7 == 0) in.push_back(all[static_cast<std::size_t>(tick / 7) % all.size()].released());
+    if (tick < 200 && tick % 7 == 0)
+      in.push_back(all[static_cast<std::size_t>(tick / 7) % all.size()].released());
     if (tick == 200) {
       for (std::size_t i = 0; i < 8; ++i) in.push_back(all[i].released());
     }
@@ -79,7 +87,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!model2 || model2->checksum() != model->checksum()) mismatch("the same text built another model");
   for (const Symbol& s : symbols()) {
     if (const auto id = model->action_for(s)) {
-      if (*id >= model->actions().size() || !model->action(*id).symbol_trigger) mismatch("action_for is wrong");
+      if (*id >= model->actions().size() || !model->action(*id).symbol_trigger)
+        mismatch("action_for is wrong");
     }
   }
   run_planner(*model, size);

@@ -14,8 +14,8 @@
 
 namespace {
 
-rhp::behavior::RawBehaviorModel::RawAction action(const char* name, std::vector<std::string> parts, const char* symbol,
-                                                  const char* side = "") {
+rhp::behavior::RawBehaviorModel::RawAction action(const char* name, std::vector<std::string> parts,
+                                                  const char* symbol, const char* side = "") {
   rhp::behavior::RawBehaviorModel::RawAction a;
   a.name = name;
   a.parts = std::move(parts);
@@ -67,7 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     e.tick = tick;
     e.duration_ticks = static_cast<std::uint16_t>(3 + id * 7);
     e.from_symbol = true;
-    e.symbol = id == 2 ? rhp::symbol::Symbol::head_turn_by(-30, 10) : rhp::symbol::Symbol::pointing_at(id % 2 == 0 ? 0 : 1);
+    e.symbol = id == 2 ? rhp::symbol::Symbol::head_turn_by(-30, 10)
+                       : rhp::symbol::Symbol::pointing_at(id % 2 == 0 ? 0 : 1);
     avatar.apply(e, layout, {});
     for (int k = 0; k < 4; ++k) avatar.evaluate(tick + 0.7 * k, pose);
     e.phase = rhp::behavior::Phase::homeward;

@@ -88,16 +88,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // Keep going from where the state was. Its ticks sit at fixed offsets (see write_state).
   const bool started = data[29] != 0;
-  const auto last_tick = static_cast<std::int32_t>(std::uint32_t{data[30]} | std::uint32_t{data[31]} << 8 |
-                                                   std::uint32_t{data[32]} << 16 | std::uint32_t{data[33]} << 24);
+  const auto last_tick =
+      static_cast<std::int32_t>(std::uint32_t{data[30]} | std::uint32_t{data[31]} << 8 |
+                                std::uint32_t{data[32]} << 16 | std::uint32_t{data[33]} << 24);
   if (started && last_tick > std::numeric_limits<std::int32_t>::max() - 200) return 0;
   std::int32_t tick = started ? last_tick + 1 : 0;
-  const std::vector<Symbol> symbols = {Symbol::pointing_at(3), Symbol::hands_up(), Symbol::walking(5, 5, 5, 5),
-                                       Symbol::folding_arms().released(), Symbol::pointing_at(3).released()};
+  const std::vector<Symbol> symbols = {Symbol::pointing_at(3), Symbol::hands_up(),
+                                       Symbol::walking(5, 5, 5, 5), Symbol::folding_arms().released(),
+                                       Symbol::pointing_at(3).released()};
   rhp::behavior::ActionEvents out;
   for (int k = 0; k < 200; ++k, ++tick) {
     std::span<const Symbol> in;
-    if (k % 9 == 0) in = std::span<const Symbol>(symbols).subspan(static_cast<std::size_t>(k / 9) % symbols.size(), 1);
+    if (k % 9 == 0)
+      in = std::span<const Symbol>(symbols).subspan(static_cast<std::size_t>(k / 9) % symbols.size(), 1);
     planner.advance(tick, in, out);
   }
   rhp::behavior::ActionPlanner copy(model(), 1);

@@ -27,7 +27,7 @@ const rhp::symbol::TransferRules& rules() {
           "folding_arms": [], "hand_to_waist": [], "say": []}},
         {"name": "some", "symbols": {"pointing": ["direction"], "head_turn": ["pitch"], "walking": ["velocity"]}},
         {"name": "bare", "symbols": {"pointing": [], "head_turn": [], "walking": [], "say": []}}]})",
-                                                  "fuzz rules");
+                                                 "fuzz rules");
     if (!raw) mismatch("the built-in rules do not parse");
     auto built = rhp::symbol::build(*raw);
     if (!built) mismatch("the built-in rules do not build");
@@ -44,7 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const rhp::Status st = rhp::symbol::decode_symbols(bytes, symbols);
   if (!st.ok()) {
     if (!symbols.empty()) mismatch("a refused message left symbols behind");
-    if (st.error().message.rfind("symbol message: ", 0) != 0) mismatch("error message does not name the data");
+    if (st.error().message.rfind("symbol message: ", 0) != 0)
+      mismatch("error message does not name the data");
     return 0;
   }
   for (const auto& s : symbols) {

@@ -52,12 +52,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (rhp::symbol::to_json(*again) != canonical) mismatch("canonical JSON is not a fixed point");
 
   const Symbol symbols[] = {
-      Symbol::pointing_at(3),       Symbol::pointing_toward(12, -3, 120),
-      untargeted(rhp::symbol::Label::pointing), Symbol::hands_up(),
-      Symbol::raise_hand(rhp::symbol::Side::right), Symbol::head_turn_to(2),
-      Symbol::head_turn_by(-180, 90),  untargeted(rhp::symbol::Label::head_turn),
-      Symbol::walking(120, -40, 30, 5), Symbol::folding_arms(),
-      Symbol::hand_to_waist(rhp::symbol::Side::left), Symbol::say(32767),
+      Symbol::pointing_at(3),
+      Symbol::pointing_toward(12, -3, 120),
+      untargeted(rhp::symbol::Label::pointing),
+      Symbol::hands_up(),
+      Symbol::raise_hand(rhp::symbol::Side::right),
+      Symbol::head_turn_to(2),
+      Symbol::head_turn_by(-180, 90),
+      untargeted(rhp::symbol::Label::head_turn),
+      Symbol::walking(120, -40, 30, 5),
+      Symbol::folding_arms(),
+      Symbol::hand_to_waist(rhp::symbol::Side::left),
+      Symbol::say(32767),
   };
   for (const auto& situation : rules->situations()) {
     if (rules->situation(situation.name()) != &situation) mismatch("situation lookup by name failed");

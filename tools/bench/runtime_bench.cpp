@@ -23,7 +23,8 @@ constexpr int kCycleTicks = 240;
 // so the load is spread over frames as in a real room.
 int symbols_for(int avatar, int avatars, std::int32_t tick, std::array<symbol::Symbol, 4>& out) {
   const int phase = (tick + avatar * 37) % kCycleTicks;
-  const auto other = static_cast<symbol::ParticipantId>((avatar + 1 + phase / kCycleTicks) % std::min(avatars, symbol::kMaxParticipants));
+  const auto other = static_cast<symbol::ParticipantId>((avatar + 1 + phase / kCycleTicks) %
+                                                        std::min(avatars, symbol::kMaxParticipants));
   int n = 0;
   if (phase < 120 && phase % 15 == 0) {
     out[n++] = symbol::Symbol::walking(static_cast<std::int16_t>(phase), 0, 60, 0);
@@ -42,7 +43,8 @@ int symbols_for(int avatar, int avatars, std::int32_t tick, std::array<symbol::S
 // end every 20 ticks, so legs, right arm, right hand and head move on most frames.
 int busy_symbols_for(int avatar, int avatars, std::int32_t tick, std::array<symbol::Symbol, 4>& out) {
   const int phase = (tick + avatar * 7) % 40;
-  const auto other = static_cast<symbol::ParticipantId>((avatar + 1 + tick / 40) % std::min(avatars, symbol::kMaxParticipants));
+  const auto other = static_cast<symbol::ParticipantId>((avatar + 1 + tick / 40) %
+                                                        std::min(avatars, symbol::kMaxParticipants));
   int n = 0;
   if (tick % 15 == 0) out[n++] = symbol::Symbol::walking(static_cast<std::int16_t>(tick % 1000), 0, 60, 0);
   if (phase == 0) out[n++] = symbol::Symbol::pointing_at(other);
@@ -86,10 +88,12 @@ struct World {
     for (int i = 0; i < n; ++i) {
       Avatar& a = *avatars[i];
       const int count = busy ? busy_symbols_for(i, n, tick, symbols) : symbols_for(i, n, tick, symbols);
-      a.planner.advance(tick, std::span<const symbol::Symbol>(symbols.data(), static_cast<std::size_t>(count)), planned);
+      a.planner.advance(
+          tick, std::span<const symbol::Symbol>(symbols.data(), static_cast<std::size_t>(count)), planned);
       const std::size_t mental_count = behavior.mental_parameters().size();
       for (std::size_t k = 0; k < mental_count; ++k) a.mental[k] = a.planner.mental(k);
-      for (const auto& e : planned) a.motion.apply(e, layout, std::span<const Fixed>(a.mental.data(), mental_count));
+      for (const auto& e : planned)
+        a.motion.apply(e, layout, std::span<const Fixed>(a.mental.data(), mental_count));
       events += planned.size();
       a.motion.evaluate(static_cast<double>(tick), a.pose);
       driven_bones += static_cast<std::uint64_t>(std::popcount(a.motion.buffer().driven_bones()));
@@ -115,7 +119,8 @@ bool run_runtime_bench(const RuntimeBenchConfig& config, RuntimeBenchResult& res
     error = behavior.error().message;
     return false;
   }
-  auto world = std::make_unique<World>(World{std::move(*behavior), {}, {}, {}, 0, 0, 0, 0, config.incremental_local_to_model, config.busy});
+  auto world = std::make_unique<World>(
+      World{std::move(*behavior), {}, {}, {}, 0, 0, 0, 0, config.incremental_local_to_model, config.busy});
   auto motion_model = motion::load_motion_model(config.motion_path, world->behavior);
   if (!motion_model) {
     error = motion_model.error().message;
@@ -140,22 +145,27 @@ bool run_runtime_bench(const RuntimeBenchConfig& config, RuntimeBenchResult& res
   std::uint64_t driven = 0;
   std::uint64_t recomputed = 0;
   double seconds = 0.0;
-  benchmark::RegisterBenchmark("runtime/avatar_frames", [&](benchmark::State& state) {
-    const std::uint64_t allocs_before = config.allocation_count ? config.allocation_count() : 0;
-    const std::uint64_t events_before = world->events;
-    const std::uint64_t driven_before = world->driven_bones;
-    const std::uint64_t recomputed_before = world->recomputed_bones;
-    for (auto _ : state) world->frame();
-    const std::uint64_t allocs_after = config.allocation_count ? config.allocation_count() : 0;
-    // Google Benchmark runs the function several times while it settles the
-    // iteration count; the last run (the longest) is the one reported.
-    frames = static_cast<std::int64_t>(state.iterations());
-    allocations = allocs_after - allocs_before;
-    events = world->events - events_before;
-    driven = world->driven_bones - driven_before;
-    recomputed = world->recomputed_bones - recomputed_before;
-    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(world->avatars.size()));
-  })->Unit(benchmark::kNanosecond)->MinTime(config.min_time_s)->UseRealTime();
+  benchmark::RegisterBenchmark(
+      "runtime/avatar_frames",
+      [&](benchmark::State& state) {
+        const std::uint64_t allocs_before = config.allocation_count ? config.allocation_count() : 0;
+        const std::uint64_t events_before = world->events;
+        const std::uint64_t driven_before = world->driven_bones;
+        const std::uint64_t recomputed_before = world->recomputed_bones;
+        for (auto _ : state) world->frame();
+        const std::uint64_t allocs_after = config.allocation_count ? config.allocation_count() : 0;
+        // Google Benchmark runs the function several times while it settles the
+        // iteration count; the last run (the longest) is the one reported.
+        frames = static_cast<std::int64_t>(state.iterations());
+        allocations = allocs_after - allocs_before;
+        events = world->events - events_before;
+        driven = world->driven_bones - driven_before;
+        recomputed = world->recomputed_bones - recomputed_before;
+        state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(world->avatars.size()));
+      })
+      ->Unit(benchmark::kNanosecond)
+      ->MinTime(config.min_time_s)
+      ->UseRealTime();
 
   struct Capture : benchmark::BenchmarkReporter {
     double* seconds;
@@ -177,8 +187,10 @@ bool run_runtime_bench(const RuntimeBenchConfig& config, RuntimeBenchResult& res
   result.frames = frames;
   result.ns_per_avatar_frame = seconds * 1e9 / (static_cast<double>(frames) * config.avatars);
   result.allocs_per_frame = static_cast<double>(allocations) / static_cast<double>(frames);
-  result.events_per_avatar_second = static_cast<double>(events) * 30.0 / (static_cast<double>(frames) * config.avatars);
-  result.driven_bones_per_avatar = static_cast<double>(driven) / (static_cast<double>(frames) * config.avatars);
+  result.events_per_avatar_second =
+      static_cast<double>(events) * 30.0 / (static_cast<double>(frames) * config.avatars);
+  result.driven_bones_per_avatar =
+      static_cast<double>(driven) / (static_cast<double>(frames) * config.avatars);
   result.recomputed_bones_per_avatar =
       static_cast<double>(recomputed) / (static_cast<double>(frames) * config.avatars);
   return true;

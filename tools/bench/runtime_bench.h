@@ -31,8 +31,8 @@ struct RuntimeBenchResult {
   double ns_per_avatar_frame = 0.0;
   double allocs_per_frame = 0.0;
   std::int64_t frames = 0;
-  double events_per_avatar_second = 0.0;  // planner events, at 30 frames per second
-  double driven_bones_per_avatar = 0.0;   // bones a motion drove, on average
+  double events_per_avatar_second = 0.0;     // planner events, at 30 frames per second
+  double driven_bones_per_avatar = 0.0;      // bones a motion drove, on average
   double recomputed_bones_per_avatar = 0.0;  // bones local-to-model recomputed, on average
 };
 

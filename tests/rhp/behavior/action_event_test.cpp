@@ -12,7 +12,8 @@ using rhp::body::BodyPart;
 using rhp::body::PartMask;
 
 const rhp::behavior::BehaviorModel& model() {
-  static const auto m = rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json");
+  static const auto m =
+      rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json");
   RHP_ASSERT(m.ok(), "default behavior model must load");
   return *m;
 }
@@ -35,18 +36,21 @@ TEST(ActionEvent, OutwardFromASymbolShowsItsParameters) {
   e = event("walking", Phase::outward, 5, 12);
   e.from_symbol = true;
   e.symbol = rhp::symbol::Symbol::walking(120, -40, 30, 0);
-  EXPECT_EQ(to_string(e, model()), "tick 5: outward walking(120,-40,30,0) on left_leg+right_leg for 12 ticks");
+  EXPECT_EQ(to_string(e, model()),
+            "tick 5: outward walking(120,-40,30,0) on left_leg+right_leg for 12 ticks");
   e = event("hands_up", Phase::outward, 0, 12);
   e.from_symbol = true;
   e.symbol = rhp::symbol::Symbol::hands_up();
-  EXPECT_EQ(to_string(e, model()), "tick 0: outward hands_up on left_arm+right_arm+left_hand+right_hand for 12 ticks");
+  EXPECT_EQ(to_string(e, model()),
+            "tick 0: outward hands_up on left_arm+right_arm+left_hand+right_hand for 12 ticks");
 }
 
 TEST(ActionEvent, HomewardListsPartsInBodyPartOrder) {
   ActionEvent e = event("folding_arms", Phase::homeward, 60, 15);
   e.from_symbol = true;
   e.symbol = rhp::symbol::Symbol::folding_arms();
-  EXPECT_EQ(to_string(e, model()), "tick 60: homeward folding_arms on left_arm+right_arm+left_hand+right_hand for 15 ticks");
+  EXPECT_EQ(to_string(e, model()),
+            "tick 60: homeward folding_arms on left_arm+right_arm+left_hand+right_hand for 15 ticks");
 }
 
 TEST(ActionEvent, SpontaneousOutwardIsMarked) {

@@ -10,11 +10,11 @@
 
 namespace {
 
+using rhp::Fixed;
 using rhp::behavior::ActionEvent;
 using rhp::behavior::ActionEvents;
 using rhp::behavior::ActionPlanner;
 using rhp::behavior::BehaviorModel;
-using rhp::Fixed;
 using rhp::behavior::Phase;
 using rhp::body::BodyPart;
 using rhp::symbol::Side;
@@ -30,7 +30,8 @@ BehaviorModel must_load(const std::string& text) {
 }
 
 const BehaviorModel& default_model() {
-  static const auto m = rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json");
+  static const auto m =
+      rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json");
   RHP_ASSERT(m.ok(), m.ok() ? "" : m.error().message);
   return *m;
 }
@@ -334,7 +335,7 @@ TEST(ActionPlanner, HabitStartsAfterIdleTicksAndRunsItsHold) {
   Driver d(m, 7);
   EXPECT_EQ(d.until(60), (Events{outward(m, 10, "folding_arms", std::nullopt),
                                  homeward(m, 45, "folding_arms", std::nullopt)}));  // 10 + 15 + 20
-  EXPECT_EQ(d.step(), Events{outward(m, 60, "folding_arms", std::nullopt)});      // 45 + 15: neutral again
+  EXPECT_EQ(d.step(), Events{outward(m, 60, "folding_arms", std::nullopt)});        // 45 + 15: neutral again
 }
 
 TEST(ActionPlanner, SymbolPreemptsAHabit) {
@@ -342,7 +343,8 @@ TEST(ActionPlanner, SymbolPreemptsAHabit) {
   Driver d(m, 7);
   d.until(30);  // the habit holds since tick 25
   const Symbol p = Symbol::pointing_at(1);
-  EXPECT_EQ(d.step({p}), (Events{homeward(m, 30, "folding_arms", std::nullopt), outward(m, 30, "pointing", p)}));
+  EXPECT_EQ(d.step({p}),
+            (Events{homeward(m, 30, "folding_arms", std::nullopt), outward(m, 30, "pointing", p)}));
   EXPECT_EQ(d.holder(BodyPart::left_arm), "folding_arms");  // homeward 30..44
   EXPECT_EQ(d.until(50), Events{});
   EXPECT_EQ(d.holder(BodyPart::left_arm), std::nullopt);
@@ -388,8 +390,8 @@ TEST(ActionPlanner, SpontaneousActionsAppearWhenIdleAndFollowTheSeed) {
     const auto& act = m.action(e.action);
     ASSERT_TRUE(act.spontaneous.has_value()) << to_string(e, m);
     // Each habit comes home exactly after its outward and its spontaneous hold.
-    const ActionEvent home = homeward(m, e.tick + act.durations.outward + act.spontaneous->hold, act.name.c_str(),
-                                      std::nullopt);
+    const ActionEvent home =
+        homeward(m, e.tick + act.durations.outward + act.spontaneous->hold, act.name.c_str(), std::nullopt);
     if (home.tick < 900) {
       EXPECT_NE(std::find(ea.begin(), ea.end(), home), ea.end()) << to_string(e, m);
     }
@@ -473,7 +475,8 @@ TEST(ActionPlanner, LoadRefusesTruncatedStateAndKeepsItsOwn) {
     EXPECT_THAT(s.error().message, ::testing::StartsWith("planner state: truncated")) << n;
     EXPECT_EQ(saved(p), before) << n;
   }
-  EXPECT_EQ(load_into(p, {}).error().message, "planner state: truncated: needs 4 more bytes, has 0 at byte 0");
+  EXPECT_EQ(load_into(p, {}).error().message,
+            "planner state: truncated: needs 4 more bytes, has 0 at byte 0");
 }
 
 TEST(ActionPlanner, LoadRefusesCorruptStateWithAMessage) {
@@ -490,7 +493,9 @@ TEST(ActionPlanner, LoadRefusesCorruptStateWithAMessage) {
   const std::vector<Case> cases = {
       {0, {0x00}, "planner state: not an action planner state (bad magic) at byte 4"},
       {4, {2}, "planner state: unsupported planner state version 2 (this build reads 1) at byte 5"},
-      {5, {0xff}, "planner state: the state was saved with another behavior model (checksum differs) at byte 13"},
+      {5,
+       {0xff},
+       "planner state: the state was saved with another behavior model (checksum differs) at byte 13"},
       {21, {0x00}, "planner state: generator increment must be odd at byte 29"},
       {29, {2}, "planner state: a boolean byte must be 0 or 1, is 2 at byte 30"},
       {34, {0xff, 0xff, 0xff, 0x7f}, "planner state: last symbol tick is after the last tick at byte 38"},
@@ -500,7 +505,9 @@ TEST(ActionPlanner, LoadRefusesCorruptStateWithAMessage) {
       {52, {99, 0}, "planner state: slot 0: action 99 is not in the model (10 actions) at byte 72"},
       {54, {3}, "planner state: slot 0: unknown phase 3 at byte 72"},
       {59, {0x01, 0x00}, "planner state: slot 0: parts are not a non-empty subset of pointing's at byte 72"},
-      {59, {0x08, 0x00}, "planner state: slot 0: an outward or hold must own all of pointing's parts at byte 72"},
+      {59,
+       {0x08, 0x00},
+       "planner state: slot 0: an outward or hold must own all of pointing's parts at byte 72"},
       {57, {10, 0}, "planner state: slot 0: 10 ticks left is outside 1..9 at byte 72"},
       {55, {0}, "planner state: slot 0: pointing is not spontaneous at byte 72"},
       {61, {1}, "planner state: slot 0: its symbol does not start pointing at byte 72"},
@@ -527,7 +534,8 @@ TEST(ActionPlanner, LoadRefusesCorruptStateWithAMessage) {
   ActionPlanner p(m, 5);
   const auto s = load_into(p, overlap);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.error().message, "planner state: slot 1: parts are not a non-empty subset of head_turn's at byte 92");
+  EXPECT_EQ(s.error().message,
+            "planner state: slot 1: parts are not a non-empty subset of head_turn's at byte 92");
 }
 
 TEST(ActionPlanner, LoadRefusesAStateOfAnotherModel) {
@@ -554,17 +562,39 @@ Symbol random_symbol(rhp::Pcg32& g) {
   const auto side = [&g] { return g.below(2) == 0 ? Side::left : Side::right; };
   Symbol s;
   switch (g.below(11)) {
-    case 0: s = Symbol::pointing_at(static_cast<std::uint8_t>(g.below(4))); break;
-    case 1: s = Symbol::pointing_toward(small(127), 10, 5); break;
-    case 2: s = Symbol::hands_up(); break;
-    case 3: s = Symbol::raise_hand(side()); break;
-    case 4: s = Symbol::head_turn_to(static_cast<std::uint8_t>(g.below(4))); break;
-    case 5: s = Symbol::head_turn_by(small(90), 0); break;
-    case 6: s = Symbol::walking(small(500), small(500), small(100), 0); break;
-    case 7: s = Symbol::folding_arms(); break;
-    case 8: s = Symbol::hand_to_waist(side()); break;
-    case 9: s = Symbol::say(static_cast<std::uint16_t>(g.below(100))); break;
-    default: s = Symbol::hands_up(); break;
+    case 0:
+      s = Symbol::pointing_at(static_cast<std::uint8_t>(g.below(4)));
+      break;
+    case 1:
+      s = Symbol::pointing_toward(small(127), 10, 5);
+      break;
+    case 2:
+      s = Symbol::hands_up();
+      break;
+    case 3:
+      s = Symbol::raise_hand(side());
+      break;
+    case 4:
+      s = Symbol::head_turn_to(static_cast<std::uint8_t>(g.below(4)));
+      break;
+    case 5:
+      s = Symbol::head_turn_by(small(90), 0);
+      break;
+    case 6:
+      s = Symbol::walking(small(500), small(500), small(100), 0);
+      break;
+    case 7:
+      s = Symbol::folding_arms();
+      break;
+    case 8:
+      s = Symbol::hand_to_waist(side());
+      break;
+    case 9:
+      s = Symbol::say(static_cast<std::uint16_t>(g.below(100)));
+      break;
+    default:
+      s = Symbol::hands_up();
+      break;
   }
   if (g.below(3) == 0) s = s.released();
   return s;
@@ -579,10 +609,15 @@ std::vector<TickInput> random_stream(std::uint64_t seed, int ticks) {
     const bool quiet = (t / 400) % 2 == 1;
     if (quiet && t % 400 < 2) {
       // Let go of everything (over two ticks: nine releases), so nothing open-ended blocks the habits.
-      const std::vector<Symbol> all = {Symbol::pointing_at(0), Symbol::hands_up(), Symbol::raise_hand(Side::left),
-                                       Symbol::raise_hand(Side::right), Symbol::head_turn_to(0),
-                                       Symbol::walking(0, 0, 0, 0), Symbol::folding_arms(),
-                                       Symbol::hand_to_waist(Side::left), Symbol::hand_to_waist(Side::right)};
+      const std::vector<Symbol> all = {Symbol::pointing_at(0),
+                                       Symbol::hands_up(),
+                                       Symbol::raise_hand(Side::left),
+                                       Symbol::raise_hand(Side::right),
+                                       Symbol::head_turn_to(0),
+                                       Symbol::walking(0, 0, 0, 0),
+                                       Symbol::folding_arms(),
+                                       Symbol::hand_to_waist(Side::left),
+                                       Symbol::hand_to_waist(Side::right)};
       for (std::size_t i = (t % 400 == 0 ? 0 : 5); i < (t % 400 == 0 ? 5 : all.size()); ++i) {
         in.symbols.push_back(all[i].released());
       }
@@ -628,7 +663,8 @@ TEST(ActionPlanner, SynctestSaveAdvanceLoadAdvanceIsIdentical) {
   const auto& m = default_model();
   constexpr int kTicks = 6000;
   std::vector<std::vector<TickInput>> streams;
-  for (int a = 0; a < kAvatars; ++a) streams.push_back(random_stream(42 + static_cast<std::uint64_t>(a), kTicks));
+  for (int a = 0; a < kAvatars; ++a)
+    streams.push_back(random_stream(42 + static_cast<std::uint64_t>(a), kTicks));
 
   Sim reference(m);
   std::vector<Sim::Record> expected;
@@ -651,7 +687,8 @@ TEST(ActionPlanner, SynctestSaveAdvanceLoadAdvanceIsIdentical) {
     std::vector<Sim::Record> first;
     for (std::int32_t k = 0; k < n; ++k) first.push_back(sim.advance(t + k, streams));
     for (int a = 0; a < kAvatars; ++a) {
-      ASSERT_TRUE(load_into(sim.planners[static_cast<std::size_t>(a)], states[static_cast<std::size_t>(a)]).ok());
+      ASSERT_TRUE(
+          load_into(sim.planners[static_cast<std::size_t>(a)], states[static_cast<std::size_t>(a)]).ok());
     }
     for (std::int32_t k = 0; k < n; ++k) {
       const auto again = sim.advance(t + k, streams);

@@ -68,10 +68,11 @@ TEST(BehaviorModel, LoadsAMinimalModel) {
 }
 
 TEST(BehaviorModel, SpontaneousBlockIsBuilt) {
-  auto m = load_text(doc(action("fold", R"(["left_arm","right_arm"])",
-                                R"("importance":100,"trigger":{"symbol":"folding_arms"},)"
-                                R"("spontaneous":{"importance":10,"weight":0.25,"mental":{"boredom":1.0,"arousal":-0.5},"hold":90},)"
-                                R"("ticks":{"outward":15,"homeward":15})")));
+  auto m = load_text(doc(action(
+      "fold", R"(["left_arm","right_arm"])",
+      R"("importance":100,"trigger":{"symbol":"folding_arms"},)"
+      R"("spontaneous":{"importance":10,"weight":0.25,"mental":{"boredom":1.0,"arousal":-0.5},"hold":90},)"
+      R"("ticks":{"outward":15,"homeward":15})")));
   ASSERT_TRUE(m) << m.error().message;
   const auto& s = m->action(0).spontaneous;
   ASSERT_TRUE(s.has_value());
@@ -87,8 +88,9 @@ TEST(BehaviorModel, SpontaneousBlockIsBuilt) {
 }
 
 TEST(BehaviorModel, SpontaneousOnlyActionTakesItsHoldAndImportanceFromTheBlock) {
-  auto m = load_text(doc(action("look", R"(["head"])",
-                                R"("spontaneous":{"importance":5,"weight":0.3,"hold":45},"ticks":{"outward":15,"homeward":15})")));
+  auto m = load_text(doc(action(
+      "look", R"(["head"])",
+      R"("spontaneous":{"importance":5,"weight":0.3,"hold":45},"ticks":{"outward":15,"homeward":15})")));
   ASSERT_TRUE(m) << m.error().message;
   EXPECT_FALSE(m->action(0).symbol_trigger.has_value());
   EXPECT_EQ(m->action(0).durations.hold, 45);
@@ -107,9 +109,9 @@ TEST(BehaviorModel, DefaultModelLoads) {
   const PartMask right{BodyPart::right_arm, BodyPart::right_hand};
   for (const Row& r : {Row{"pointing", right}, Row{"hands_up", arms}, Row{"raise_left_hand", left},
                        Row{"raise_right_hand", right}, Row{"head_turn", PartMask{BodyPart::head}},
-                       Row{"walking", PartMask{BodyPart::left_leg, BodyPart::right_leg}}, Row{"folding_arms", arms},
-                       Row{"left_hand_to_waist", left}, Row{"right_hand_to_waist", right},
-                       Row{"look_around", PartMask{BodyPart::head}}}) {
+                       Row{"walking", PartMask{BodyPart::left_leg, BodyPart::right_leg}},
+                       Row{"folding_arms", arms}, Row{"left_hand_to_waist", left},
+                       Row{"right_hand_to_waist", right}, Row{"look_around", PartMask{BodyPart::head}}}) {
     const auto id = m->find(r.name);
     ASSERT_TRUE(id.has_value()) << r.name;
     EXPECT_EQ(m->action(*id).parts, r.parts) << r.name;
@@ -148,8 +150,9 @@ TEST(BehaviorModel, ActionForPicksByLabelAndSide) {
 }
 
 TEST(BehaviorModel, SidelessTriggerAnswersBothSides) {
-  auto m = load_text(doc(action("raise", R"(["right_arm"])",
-                                R"("importance":1,"trigger":{"symbol":"raise_hand"},"ticks":{"outward":9,"homeward":9})")));
+  auto m = load_text(
+      doc(action("raise", R"(["right_arm"])",
+                 R"("importance":1,"trigger":{"symbol":"raise_hand"},"ticks":{"outward":9,"homeward":9})")));
   ASSERT_TRUE(m) << m.error().message;
   rhp::symbol::Symbol s;
   s.label = rhp::symbol::Label::raise_hand;
@@ -183,7 +186,8 @@ TEST(BehaviorModel, ChecksumIsOfTheModelNotTheFile) {
 TEST(BehaviorModel, MissingFileIsRefusedWithItsPath) {
   auto m = rhp::behavior::load_behavior_model("/nonexistent/behavior.json");
   ASSERT_FALSE(m);
-  EXPECT_EQ(m.error().message, "/nonexistent/behavior.json: cannot open the file (does it exist and is it readable?)");
+  EXPECT_EQ(m.error().message,
+            "/nonexistent/behavior.json: cannot open the file (does it exist and is it readable?)");
 }
 
 struct BadCase {
@@ -204,7 +208,8 @@ std::string many_actions(int n) {
 
 std::string many_mental(int n) {
   std::string out = "[";
-  for (int i = 0; i < n; ++i) out += (i > 0 ? "," : "") + std::string(R"({"name":"m)") + std::to_string(i) + R"(","initial":0})";
+  for (int i = 0; i < n; ++i)
+    out += (i > 0 ? "," : "") + std::string(R"({"name":"m)") + std::to_string(i) + R"(","initial":0})";
   return out + "]";
 }
 
@@ -229,44 +234,56 @@ std::vector<BadCase> bad_cases() {
        "t.json: /actions/0/parts/1: duplicate body part \"head\""},
       {"no parts", doc(action("a", "[]", sym + kTicks)),
        "t.json: /actions/0/parts: no body parts: an action must move something"},
-      {"part not a string", doc(action("a", "[3]", sym + kTicks)), "t.json: /actions/0/parts/0: must be a string"},
-      {"unknown label", doc(action("a", R"(["head"])", R"("importance":1,"trigger":{"symbol":"juggling"},)" + kTicks)),
+      {"part not a string", doc(action("a", "[3]", sym + kTicks)),
+       "t.json: /actions/0/parts/0: must be a string"},
+      {"unknown label",
+       doc(action("a", R"(["head"])", R"("importance":1,"trigger":{"symbol":"juggling"},)" + kTicks)),
        "t.json: /actions/0/trigger/symbol: unknown symbol label \"juggling\""},
       {"side on pointing",
-       doc(action("a", R"(["head"])", R"("importance":1,"trigger":{"symbol":"pointing","side":"left"},)" + kTicks)),
+       doc(action("a", R"(["head"])",
+                  R"("importance":1,"trigger":{"symbol":"pointing","side":"left"},)" + kTicks)),
        "t.json: /actions/0/trigger/side: only raise_hand and hand_to_waist take a side, not pointing"},
       {"unknown side",
-       doc(action("a", R"(["head"])", R"("importance":1,"trigger":{"symbol":"raise_hand","side":"up"},)" + kTicks)),
+       doc(action("a", R"(["head"])",
+                  R"("importance":1,"trigger":{"symbol":"raise_hand","side":"up"},)" + kTicks)),
        "t.json: /actions/0/trigger/side: unknown side \"up\" (left or right)"},
       {"outward 0", doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":0,"homeward":9})")),
        "t.json: /actions/0/ticks/outward: 0 is outside 1..1800"},
       {"homeward too long", doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":9,"homeward":1801})")),
        "t.json: /actions/0/ticks/homeward: 1801 is outside 1..1800"},
-      {"hold too long", doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":9,"hold":1801,"homeward":9})")),
+      {"hold too long",
+       doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":9,"hold":1801,"homeward":9})")),
        "t.json: /actions/0/ticks/hold: 1801 is outside 0..1800 (0 = until the symbol is released)"},
-      {"negative hold", doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":9,"hold":-1,"homeward":9})")),
+      {"negative hold",
+       doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":9,"hold":-1,"homeward":9})")),
        "t.json: /actions/0/ticks/hold: -1 is outside 0..1800 (0 = until the symbol is released)"},
-      {"huge integer", doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":18446744073709551615,"homeward":9})")),
+      {"huge integer",
+       doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":18446744073709551615,"homeward":9})")),
        "t.json: /actions/0/ticks/outward: 9223372036854775807 is outside 1..1800"},
       {"spontaneous hold 0",
        doc(action("a", R"(["head"])", R"("spontaneous":{"importance":1,"weight":1,"hold":0},)" + kTicks)),
        "t.json: /actions/0/spontaneous/hold: 0 is outside 1..1800 (a spontaneous action must end by itself)"},
       {"spontaneous-only with ticks.hold",
-       doc(action("a", R"(["head"])",
-                  R"("spontaneous":{"importance":1,"weight":1,"hold":5},"ticks":{"outward":9,"hold":3,"homeward":9})")),
-       "t.json: /actions/0/ticks/hold: a spontaneous-only action holds for spontaneous.hold; remove ticks.hold"},
+       doc(action(
+           "a", R"(["head"])",
+           R"("spontaneous":{"importance":1,"weight":1,"hold":5},"ticks":{"outward":9,"hold":3,"homeward":9})")),
+       "t.json: /actions/0/ticks/hold: a spontaneous-only action holds for spontaneous.hold; remove "
+       "ticks.hold"},
       {"spontaneous not below symbol",
        doc(std::string(kPointing) + "," +
            action("a", R"(["head"])", R"("spontaneous":{"importance":100,"weight":1,"hold":5},)" + kTicks)),
-       "t.json: /actions/1/spontaneous/importance: 100 must be below every symbol importance (the lowest is 100, "
+       "t.json: /actions/1/spontaneous/importance: 100 must be below every symbol importance (the lowest is "
+       "100, "
        "at /actions/0)"},
       {"unknown mental",
-       doc(action("a", R"(["head"])",
-                  R"("spontaneous":{"importance":1,"weight":1,"mental":{"happiness":1},"hold":5},)" + kTicks)),
+       doc(action(
+           "a", R"(["head"])",
+           R"("spontaneous":{"importance":1,"weight":1,"mental":{"happiness":1},"hold":5},)" + kTicks)),
        "t.json: /actions/0/spontaneous/mental/happiness: unknown mental parameter \"happiness\""},
       {"mental not a number",
-       doc(action("a", R"(["head"])",
-                  R"("spontaneous":{"importance":1,"weight":1,"mental":{"boredom":"x"},"hold":5},)" + kTicks)),
+       doc(action(
+           "a", R"(["head"])",
+           R"("spontaneous":{"importance":1,"weight":1,"mental":{"boredom":"x"},"hold":5},)" + kTicks)),
        "t.json: /actions/0/spontaneous/mental/boredom: must be a number"},
       {"weight out of fixed range",
        doc(action("a", R"(["head"])", R"("spontaneous":{"importance":1,"weight":1e9,"hold":5},)" + kTicks)),
@@ -274,7 +291,8 @@ std::vector<BadCase> bad_cases() {
       {"neither trigger nor spontaneous", doc(action("a", R"(["head"])", kTicks)),
        "t.json: /actions/0: neither a trigger nor a spontaneous block: nothing would ever plan it"},
       {"importance on spontaneous-only",
-       doc(action("a", R"(["head"])", R"("importance":3,"spontaneous":{"importance":1,"weight":1,"hold":5},)" + kTicks)),
+       doc(action("a", R"(["head"])",
+                  R"("importance":3,"spontaneous":{"importance":1,"weight":1,"hold":5},)" + kTicks)),
        "t.json: /actions/0/importance: a spontaneous-only action has no symbol importance; set "
        "spontaneous.importance instead"},
       {"too many actions", doc(many_actions(65)), "t.json: /actions: 65 actions, over the limit of 64"},
@@ -289,13 +307,18 @@ std::vector<BadCase> bad_cases() {
            action("b", R"(["left_arm"])", R"("importance":100,"trigger":{"symbol":"pointing"},)" + kTicks)),
        "t.json: /actions/1/trigger: pointing is already answered by \"pointing\" (/actions/0)"},
       {"same label and side twice",
-       doc(action("l", R"(["left_arm"])", R"("importance":1,"trigger":{"symbol":"raise_hand","side":"left"},)" + kTicks) +
+       doc(action("l", R"(["left_arm"])",
+                  R"("importance":1,"trigger":{"symbol":"raise_hand","side":"left"},)" + kTicks) +
            "," +
-           action("l2", R"(["left_hand"])", R"("importance":1,"trigger":{"symbol":"raise_hand","side":"left"},)" + kTicks)),
+           action("l2", R"(["left_hand"])",
+                  R"("importance":1,"trigger":{"symbol":"raise_hand","side":"left"},)" + kTicks)),
        "t.json: /actions/1/trigger: raise_hand left is already answered by \"l\" (/actions/0)"},
       {"sideless after sided",
-       doc(action("l", R"(["left_arm"])", R"("importance":1,"trigger":{"symbol":"raise_hand","side":"left"},)" + kTicks) +
-           "," + action("any", R"(["left_hand"])", R"("importance":1,"trigger":{"symbol":"raise_hand"},)" + kTicks)),
+       doc(action("l", R"(["left_arm"])",
+                  R"("importance":1,"trigger":{"symbol":"raise_hand","side":"left"},)" + kTicks) +
+           "," +
+           action("any", R"(["left_hand"])",
+                  R"("importance":1,"trigger":{"symbol":"raise_hand"},)" + kTicks)),
        "t.json: /actions/1/trigger: raise_hand is already answered by \"l\" (/actions/0)"},
       {"chance above 1", doc(kPointing, kMental, R"({"idle_ticks":60,"chance_per_tick":1.5})"),
        "t.json: /spontaneous/chance_per_tick: 1.5 is outside 0..1"},
@@ -303,13 +326,15 @@ std::vector<BadCase> bad_cases() {
        "t.json: /spontaneous/chance_per_tick: -0.25 is outside 0..1"},
       {"idle ticks negative", doc(kPointing, kMental, R"({"idle_ticks":-1,"chance_per_tick":0.5})"),
        "t.json: /spontaneous/idle_ticks: -1 is outside 0..18000"},
-      {"ticks not an integer", doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":"9","homeward":9})")),
+      {"ticks not an integer",
+       doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":"9","homeward":9})")),
        "t.json: /actions/0/ticks/outward: must be an integer"},
       {"fractional ticks", doc(action("a", R"(["head"])", sym + R"("ticks":{"outward":9.5,"homeward":9})")),
        "t.json: /actions/0/ticks/outward: must be an integer"},
       {"missing ticks", doc(action("a", R"(["head"])", R"("importance":1,"trigger":{"symbol":"pointing"})")),
        "t.json: /actions/0: missing \"ticks\""},
-      {"misspelt key", doc(action("a", R"(["head"])", R"("improtance":1,"trigger":{"symbol":"pointing"},)" + kTicks)),
+      {"misspelt key",
+       doc(action("a", R"(["head"])", R"("improtance":1,"trigger":{"symbol":"pointing"},)" + kTicks)),
        "t.json: /actions/0/improtance: unknown key"},
       {"no actions", doc(""), "t.json: /actions: no actions: the avatar could never move"},
       {"deep nesting", doc(kPointing, std::string(40, '[') + std::string(40, ']')),

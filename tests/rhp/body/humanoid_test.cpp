@@ -7,8 +7,8 @@
 
 namespace {
 
-using rhp::body::Bone;
 using rhp::body::BodyPart;
+using rhp::body::Bone;
 
 TEST(Humanoid, HasTheVrm10BoneSet) {
   std::set<std::string> names;
@@ -68,7 +68,8 @@ TEST(PartMask, ToStringListsNamesInPartOrder) {
   EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask{}), "");
   EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask{BodyPart::right_leg}), "right_leg");
   // Part order, not the order the set was written in.
-  EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask{BodyPart::right_hand, BodyPart::head}), "head, right_hand");
+  EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask{BodyPart::right_hand, BodyPart::head}),
+            "head, right_hand");
   EXPECT_EQ(rhp::body::to_string(rhp::body::PartMask::all()),
             "head, torso, left_arm, right_arm, left_hand, right_hand, left_leg, right_leg");
 }

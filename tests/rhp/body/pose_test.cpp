@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <bit>
-
 #include <glm/gtc/quaternion.hpp>
 
 namespace {
@@ -74,12 +73,22 @@ TEST(IncrementalLocalToModel, MatchesFullPassAfterEveryChange) {
   // hips (everything), nothing, and the root translation.
   const auto edit = [&](int step) {
     switch (step) {
-      case 0: pose[Bone::right_index_distal] = glm::angleAxis(0.4f, glm::vec3(0, 0, 1)); break;
-      case 1: pose[Bone::right_upper_arm] = glm::angleAxis(-1.2f, glm::vec3(0, 0, 1)); break;
-      case 2: pose[Bone::hips] = glm::angleAxis(0.2f, glm::vec3(0, 1, 0)); break;
-      case 3: break;
-      case 4: pose.root_translation = {0.0f, 0.0f, 0.5f}; break;
-      default: break;
+      case 0:
+        pose[Bone::right_index_distal] = glm::angleAxis(0.4f, glm::vec3(0, 0, 1));
+        break;
+      case 1:
+        pose[Bone::right_upper_arm] = glm::angleAxis(-1.2f, glm::vec3(0, 0, 1));
+        break;
+      case 2:
+        pose[Bone::hips] = glm::angleAxis(0.2f, glm::vec3(0, 1, 0));
+        break;
+      case 3:
+        break;
+      case 4:
+        pose.root_translation = {0.0f, 0.0f, 0.5f};
+        break;
+      default:
+        break;
     }
   };
   (void)inc.update(sk, pose);

@@ -37,7 +37,8 @@ TEST(ExpectedDeathTest, ValueOfErrorAsserts) {
 }
 
 TEST(AssertDeathTest, MessageIsPrinted) {
-  EXPECT_DEATH(RHP_ASSERT(1 + 1 == 3, "arithmetic is broken"), "RHP_ASSERT\\(1 \\+ 1 == 3\\) failed: arithmetic is broken");
+  EXPECT_DEATH(RHP_ASSERT(1 + 1 == 3, "arithmetic is broken"),
+               "RHP_ASSERT\\(1 \\+ 1 == 3\\) failed: arithmetic is broken");
 }
 
 }  // namespace

@@ -24,8 +24,10 @@ GltfDoc named_figure(const std::vector<std::pair<std::string, int>>& joints) {
   nlohmann::json roots = nlohmann::json::array();
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const int p = joints[i].second;
-    if (p < 0) roots.push_back(i);
-    else d.json["nodes"][static_cast<std::size_t>(p)]["children"].push_back(i);
+    if (p < 0)
+      roots.push_back(i);
+    else
+      d.json["nodes"][static_cast<std::size_t>(p)]["children"].push_back(i);
   }
   d.json["scenes"] = {{{"nodes", roots}}};
   d.json["scene"] = 0;
@@ -56,20 +58,36 @@ std::string joint_name(const Figure& f, const HumanoidMap& m, Bone b) {
 
 void expect_standard(const Figure& f, const HumanoidMap& m, const std::vector<std::string>& n) {
   EXPECT_TRUE(m.complete()) << missing_names(m);
-  const Bone order[] = {Bone::hips, Bone::spine, Bone::chest, Bone::neck, Bone::head, Bone::left_upper_leg,
-                        Bone::left_lower_leg, Bone::left_foot, Bone::right_upper_leg, Bone::right_lower_leg,
-                        Bone::right_foot, Bone::left_shoulder, Bone::left_upper_arm, Bone::left_lower_arm,
-                        Bone::left_hand, Bone::right_shoulder, Bone::right_upper_arm, Bone::right_lower_arm,
+  const Bone order[] = {Bone::hips,
+                        Bone::spine,
+                        Bone::chest,
+                        Bone::neck,
+                        Bone::head,
+                        Bone::left_upper_leg,
+                        Bone::left_lower_leg,
+                        Bone::left_foot,
+                        Bone::right_upper_leg,
+                        Bone::right_lower_leg,
+                        Bone::right_foot,
+                        Bone::left_shoulder,
+                        Bone::left_upper_arm,
+                        Bone::left_lower_arm,
+                        Bone::left_hand,
+                        Bone::right_shoulder,
+                        Bone::right_upper_arm,
+                        Bone::right_lower_arm,
                         Bone::right_hand};
-  for (std::size_t i = 0; i < n.size(); ++i) EXPECT_EQ(joint_name(f, m, order[i]), n[i]) << body::vrm_name(order[i]);
+  for (std::size_t i = 0; i < n.size(); ++i)
+    EXPECT_EQ(joint_name(f, m, order[i]), n[i]) << body::vrm_name(order[i]);
 }
 
 TEST(HumanoidMap, MixamoNames) {
-  const std::vector<std::string> names = {"mixamorig:Hips", "mixamorig:Spine", "mixamorig:Spine1", "mixamorig:Neck", "mixamorig:Head",
-       "mixamorig:LeftUpLeg", "mixamorig:LeftLeg", "mixamorig:LeftFoot", "mixamorig:RightUpLeg",
-       "mixamorig:RightLeg", "mixamorig:RightFoot", "mixamorig:LeftShoulder", "mixamorig:LeftArm",
-       "mixamorig:LeftForeArm", "mixamorig:LeftHand", "mixamorig:RightShoulder", "mixamorig:RightArm",
-       "mixamorig:RightForeArm", "mixamorig:RightHand"};
+  const std::vector<std::string> names = {
+      "mixamorig:Hips",       "mixamorig:Spine",        "mixamorig:Spine1",    "mixamorig:Neck",
+      "mixamorig:Head",       "mixamorig:LeftUpLeg",    "mixamorig:LeftLeg",   "mixamorig:LeftFoot",
+      "mixamorig:RightUpLeg", "mixamorig:RightLeg",     "mixamorig:RightFoot", "mixamorig:LeftShoulder",
+      "mixamorig:LeftArm",    "mixamorig:LeftForeArm",  "mixamorig:LeftHand",  "mixamorig:RightShoulder",
+      "mixamorig:RightArm",   "mixamorig:RightForeArm", "mixamorig:RightHand"};
   const Figure f = load(named_figure(rig(names)));
   const HumanoidMap m = map_from_joint_names(f);
   EXPECT_EQ(m.source, "auto");
@@ -77,16 +95,20 @@ TEST(HumanoidMap, MixamoNames) {
 }
 
 TEST(HumanoidMap, RigifyNames) {
-  const std::vector<std::string> names = {"hips", "spine", "chest", "neck", "head", "thigh.L", "shin.L", "foot.L", "thigh.R", "shin.R", "foot.R",
-           "shoulder.L", "upper_arm.L", "forearm.L", "hand.L", "shoulder.R", "upper_arm.R", "forearm.R", "hand.R"};
+  const std::vector<std::string> names = {"hips",       "spine",       "chest",       "neck",      "head",
+                                          "thigh.L",    "shin.L",      "foot.L",      "thigh.R",   "shin.R",
+                                          "foot.R",     "shoulder.L",  "upper_arm.L", "forearm.L", "hand.L",
+                                          "shoulder.R", "upper_arm.R", "forearm.R",   "hand.R"};
   const Figure f = load(named_figure(rig(names)));
   expect_standard(f, map_from_joint_names(f), names);
 }
 
 TEST(HumanoidMap, VrmNamesAndSuffixStyles) {
-  const std::vector<std::string> names = {"Hips", "Spine", "Chest", "Neck", "Head", "leftUpperLeg", "leftLowerLeg", "leftFoot", "UpperLeg_R",
-           "LowerLegR", "R_Foot", "LeftShoulder", "L_UpperArm", "LowerArm_L", "HandL", "rightShoulder",
-           "rightUpperArm", "RightLowerArm", "J_Bip_R_Hand"};
+  const std::vector<std::string> names = {"Hips",          "Spine",         "Chest",        "Neck",
+                                          "Head",          "leftUpperLeg",  "leftLowerLeg", "leftFoot",
+                                          "UpperLeg_R",    "LowerLegR",     "R_Foot",       "LeftShoulder",
+                                          "L_UpperArm",    "LowerArm_L",    "HandL",        "rightShoulder",
+                                          "rightUpperArm", "RightLowerArm", "J_Bip_R_Hand"};
   const Figure f = load(named_figure(rig(names)));
   expect_standard(f, map_from_joint_names(f), names);
 }
@@ -112,11 +134,13 @@ TEST(HumanoidMap, MixamoSpinesAndFingers) {
   EXPECT_EQ(joint_name(f, m, Bone::left_index_distal), "LeftHandIndex3");
   EXPECT_EQ(joint_name(f, m, Bone::left_thumb_metacarpal), "LeftHandThumb1");
   EXPECT_EQ(joint_name(f, m, Bone::right_little_intermediate), "f_pinky.02.R");
-  for (std::int32_t j : m.joint) EXPECT_NE(j, f.find_joint("LHipJoint"));  // CMU's LHipJoint is no humanoid bone
+  for (std::int32_t j : m.joint)
+    EXPECT_NE(j, f.find_joint("LHipJoint"));  // CMU's LHipJoint is no humanoid bone
 }
 
 TEST(HumanoidMap, CmuSpineIsOneStepEarlier) {
-  const Figure f = load(named_figure({{"Hips", -1}, {"LowerBack", 0}, {"Spine", 1}, {"Spine1", 2}, {"Neck", 3}}));
+  const Figure f =
+      load(named_figure({{"Hips", -1}, {"LowerBack", 0}, {"Spine", 1}, {"Spine1", 2}, {"Neck", 3}}));
   const HumanoidMap m = map_from_joint_names(f);
   EXPECT_EQ(joint_name(f, m, Bone::spine), "LowerBack");
   EXPECT_EQ(joint_name(f, m, Bone::chest), "Spine");
@@ -124,9 +148,9 @@ TEST(HumanoidMap, CmuSpineIsOneStepEarlier) {
 }
 
 TEST(HumanoidMap, ReportsExactlyTheMissingRequiredBone) {
-  auto joints = rig({"Hips", "Spine", "Spine1", "Neck", "Head", "LeftUpLeg", "LeftLeg", "LeftFoot", "RightUpLeg",
-                     "RightLeg", "RightFoot", "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHandle",
-                     "RightShoulder", "RightArm", "RightForeArm", "RightHand"});
+  auto joints = rig({"Hips", "Spine", "Spine1", "Neck", "Head", "LeftUpLeg", "LeftLeg", "LeftFoot",
+                     "RightUpLeg", "RightLeg", "RightFoot", "LeftShoulder", "LeftArm", "LeftForeArm",
+                     "LeftHandle", "RightShoulder", "RightArm", "RightForeArm", "RightHand"});
   const HumanoidMap m = map_from_joint_names(load(named_figure(joints)));
   ASSERT_EQ(m.missing_required.size(), 1u);
   EXPECT_EQ(m.missing_required[0], Bone::left_hand);
@@ -144,7 +168,8 @@ GltfDoc vrm1_doc() {
   d.json["extensionsUsed"] = {"VRMC_vrm"};
   d.json["extensions"]["VRMC_vrm"] = {
       {"specVersion", "1.0"},
-      {"humanoid", {{"humanBones", {{"hips", {{"node", 0}}}, {"spine", {{"node", 1}}}, {"head", {{"node", 2}}}}}}}};
+      {"humanoid",
+       {{"humanBones", {{"hips", {{"node", 0}}}, {"spine", {{"node", 1}}}, {"head", {{"node", 2}}}}}}}};
   return d;
 }
 
@@ -162,11 +187,11 @@ TEST(HumanoidMap, Vrm1Extension) {
 
 TEST(HumanoidMap, Vrm0ExtensionFacesMinusZAndRenamesThumbs) {
   GltfDoc d = named_figure({{"a", -1}, {"b", 0}, {"c", 1}});
-  d.json["extensions"]["VRM"] = {
-      {"humanoid",
-       {{"humanBones",
-         {{{"bone", "hips"}, {"node", 0}}, {{"bone", "leftThumbProximal"}, {"node", 1}},
-          {{"bone", "leftThumbIntermediate"}, {"node", 2}}}}}}};
+  d.json["extensions"]["VRM"] = {{"humanoid",
+                                  {{"humanBones",
+                                    {{{"bone", "hips"}, {"node", 0}},
+                                     {{"bone", "leftThumbProximal"}, {"node", 1}},
+                                     {{"bone", "leftThumbIntermediate"}, {"node", 2}}}}}}};
   const Figure f = load(d, "a.vrm");
   auto m = map_humanoid(f);
   ASSERT_TRUE(m.ok()) << m.error().message;
@@ -185,10 +210,12 @@ TEST(HumanoidMap, BadExtensionDataIsRefused) {
   GltfDoc d = vrm1_doc();
   d.json["extensions"]["VRMC_vrm"]["humanoid"]["humanBones"]["head"]["node"] = 9;
   EXPECT_EQ(load_error(d),
-            "bad.vrm: extensions.VRMC_vrm.humanoid.humanBones.head.node is 9, not a node index (the file has 3 nodes)");
+            "bad.vrm: extensions.VRMC_vrm.humanoid.humanBones.head.node is 9, not a node index (the file has "
+            "3 nodes)");
   d = vrm1_doc();
   d.json["extensions"]["VRMC_vrm"]["humanoid"]["humanBones"]["tail"] = {{"node", 1}};
-  EXPECT_EQ(load_error(d), "bad.vrm: extensions.VRMC_vrm.humanoid.humanBones.tail.node: unknown humanoid bone \"tail\"");
+  EXPECT_EQ(load_error(d),
+            "bad.vrm: extensions.VRMC_vrm.humanoid.humanBones.tail.node: unknown humanoid bone \"tail\"");
   d = vrm1_doc();
   d.json["extensions"]["VRMC_vrm"]["humanoid"]["humanBones"]["neck"] = {{"node", 1}};
   EXPECT_NE(load_error(d).find("node 1 is already humanoid bone"), std::string::npos) << load_error(d);
@@ -198,7 +225,8 @@ TEST(HumanoidMap, BadExtensionDataIsRefused) {
   GltfDoc z = named_figure({{"a", -1}});
   z.json["extensions"]["VRM"] = {
       {"humanoid", {{"humanBones", {{{"bone", "hips"}, {"node", 0}}, {{"bone", "hips"}, {"node", 0}}}}}}};
-  EXPECT_EQ(load_error(z), "bad.vrm: extensions.VRM.humanoid.humanBones[1].node: humanoid bone hips is given twice");
+  EXPECT_EQ(load_error(z),
+            "bad.vrm: extensions.VRM.humanoid.humanBones[1].node: humanoid bone hips is given twice");
 }
 
 TEST(HumanoidMap, FromManifestNames) {

@@ -6,10 +6,9 @@
 #include <array>
 #include <atomic>
 #include <cstdlib>
+#include <glm/geometric.hpp>
 #include <new>
 #include <vector>
-
-#include <glm/geometric.hpp>
 
 #include "rhp/behavior/action_planner.h"
 #include "rhp/motion/aim.h"
@@ -74,7 +73,9 @@ std::vector<glm::vec3> seats() {
 // A planner and an avatar driven together, one tick at a time.
 struct Rig {
   explicit Rig(std::uint64_t seed = 7)
-      : planner(default_behavior(), seed), avatar(default_motion(), skeleton()), pose(body::Pose::identity()) {}
+      : planner(default_behavior(), seed),
+        avatar(default_motion(), skeleton()),
+        pose(body::Pose::identity()) {}
 
   // Plans `tick` from `symbols`, applies every event (or those `keep` accepts), evaluates.
   template <typename Keep>
@@ -116,7 +117,8 @@ TEST(AvatarMotion, StartsInTheNeutralPosture) {
   AvatarMotion avatar(default_motion(), skeleton());
   body::Pose pose = body::Pose::identity();
   avatar.evaluate(0.0, pose);
-  for (int i = 0; i < body::kBoneCount; ++i) EXPECT_EQ(pose.rotation[i], default_motion().neutral().rotation[i]);
+  for (int i = 0; i < body::kBoneCount; ++i)
+    EXPECT_EQ(pose.rotation[i], default_motion().neutral().rotation[i]);
 }
 
 TEST(AvatarMotion, PointingAtAParticipantAimsTheArmAtThem) {
@@ -146,7 +148,8 @@ TEST(AvatarMotion, PointingTowardADirectionAimsTheArm) {
   body::Pose pose;
   avatar.evaluate(e.duration_ticks - 1, pose);
   const Transforms xf = model_of(pose);
-  const glm::vec3 pointing = tip_of(xf, Bone::right_index_distal) - xf[body::index(Bone::right_upper_arm)].translation;
+  const glm::vec3 pointing =
+      tip_of(xf, Bone::right_index_distal) - xf[body::index(Bone::right_upper_arm)].translation;
   EXPECT_LT(degrees_between_vectors(pointing, {-90.0f, 60.0f, 60.0f}), 3.0f);
 }
 
@@ -208,15 +211,17 @@ TEST(AvatarMotion, HomewardAfterAnAimedOutwardIsContinuous) {
   // The outward's largest step is the yardstick: nothing in the whole gesture jumps more.
   float outward_max = 0.0f;
   for (std::size_t t = 1; t < 9; ++t) {
-    outward_max = std::max(outward_max, degrees_between(poses[t - 1][Bone::right_upper_arm], poses[t][Bone::right_upper_arm]));
+    outward_max = std::max(
+        outward_max, degrees_between(poses[t - 1][Bone::right_upper_arm], poses[t][Bone::right_upper_arm]));
   }
   for (std::size_t t = 1; t < poses.size(); ++t) {
     EXPECT_LE(degrees_between(poses[t - 1][Bone::right_upper_arm], poses[t][Bone::right_upper_arm]),
               outward_max + 0.01f)
         << "tick " << t;
   }
-  EXPECT_LT(degrees_between(poses.back()[Bone::right_upper_arm], default_motion().neutral()[Bone::right_upper_arm]),
-            1e-4f);
+  EXPECT_LT(
+      degrees_between(poses.back()[Bone::right_upper_arm], default_motion().neutral()[Bone::right_upper_arm]),
+      1e-4f);
 }
 
 TEST(AvatarMotion, MentalParametersChangeTheTiming) {
@@ -236,7 +241,8 @@ TEST(AvatarMotion, MentalParametersChangeTheTiming) {
   excited.evaluate(3.0, b);
   const glm::quat neutral = default_motion().neutral()[Bone::left_upper_arm];
   // The excited avatar is further along early on; both arrive at the same posture.
-  EXPECT_GT(degrees_between(neutral, b[Bone::left_upper_arm]), degrees_between(neutral, a[Bone::left_upper_arm]) + 3.0f);
+  EXPECT_GT(degrees_between(neutral, b[Bone::left_upper_arm]),
+            degrees_between(neutral, a[Bone::left_upper_arm]) + 3.0f);
   calm.evaluate(11.0, a);
   excited.evaluate(11.0, b);
   EXPECT_EQ(a[Bone::left_upper_arm], b[Bone::left_upper_arm]);
@@ -309,7 +315,8 @@ TEST(AvatarMotion, SceneA_FoldedArmsThenPointingFuseWithoutAJump) {
   const Bone fused_bones[] = {Bone::right_upper_arm, Bone::right_lower_arm, Bone::right_hand};
   for (Bone b : fused_bones) {
     float normal = 0.0f;  // one frame's normal motion: the largest step of either source alone
-    for (std::size_t i = 1; i < fused_poses.size(); ++i) normal = std::max({normal, step(home_poses, i, b), step(out_poses, i, b)});
+    for (std::size_t i = 1; i < fused_poses.size(); ++i)
+      normal = std::max({normal, step(home_poses, i, b), step(out_poses, i, b)});
     ASSERT_GT(normal, 1.0f) << body::vrm_name(b);
     // No jump where the fusion starts (into frames 0 and 1) or ends (into the
     // outward's last frame and after it).
@@ -365,7 +372,9 @@ TEST(AvatarMotion, SceneB_WalkingAndPointingUnifyAndKeepTheirOwnMotion) {
     }
   }
   // Both really moved.
-  EXPECT_GT(degrees_between(both.pose[Bone::right_upper_arm], default_motion().neutral()[Bone::right_upper_arm]), 30.0f);
+  EXPECT_GT(
+      degrees_between(both.pose[Bone::right_upper_arm], default_motion().neutral()[Bone::right_upper_arm]),
+      30.0f);
 }
 
 TEST(AvatarMotion, SteadyFramesDoNotAllocate) {
@@ -375,7 +384,8 @@ TEST(AvatarMotion, SteadyFramesDoNotAllocate) {
   auto symbols_at = [](std::int32_t t, std::array<symbol::Symbol, 4>& out) {
     const std::int32_t phase = t % 240;
     std::size_t n = 0;
-    if (phase < 120 && phase % 15 == 0) out[n++] = symbol::Symbol::walking(static_cast<std::int16_t>(phase), 0, 60, 0);
+    if (phase < 120 && phase % 15 == 0)
+      out[n++] = symbol::Symbol::walking(static_cast<std::int16_t>(phase), 0, 60, 0);
     if (phase == 120) out[n++] = symbol::Symbol::walking(120, 0, 0, 0).released();
     if (phase == 20) out[n++] = symbol::Symbol::pointing_at(2);
     if (phase == 80) out[n++] = symbol::Symbol::pointing_at(2).released();

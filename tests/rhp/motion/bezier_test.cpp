@@ -9,9 +9,14 @@
 namespace rhp::motion {
 namespace {
 
-const std::array<Bezier, 9> kCurves = {Bezier::linear(),      Bezier::ease(),          Bezier::ease_in(),
-                                       Bezier::ease_out(),    Bezier::ease_in_out(),   Bezier{1.0f, 0.0f, 0.0f, 1.0f},
-                                       Bezier{0.0f, 1.0f, 1.0f, 0.0f}, Bezier{1.0f, 1.0f, 0.0f, 0.0f},
+const std::array<Bezier, 9> kCurves = {Bezier::linear(),
+                                       Bezier::ease(),
+                                       Bezier::ease_in(),
+                                       Bezier::ease_out(),
+                                       Bezier::ease_in_out(),
+                                       Bezier{1.0f, 0.0f, 0.0f, 1.0f},
+                                       Bezier{0.0f, 1.0f, 1.0f, 0.0f},
+                                       Bezier{1.0f, 1.0f, 0.0f, 0.0f},
                                        Bezier{0.9f, 0.05f, 0.95f, 0.1f}};
 
 TEST(Bezier, EndsAreExact) {
@@ -32,7 +37,8 @@ TEST(Bezier, MonotoneOverTheFramesOfAMotion) {
     EXPECT_EQ(previous, 0.0f);
     for (int i = 1; i < kFrames; ++i) {
       const float f = evaluate(b, static_cast<float>(i) / (kFrames - 1));
-      EXPECT_GE(f, previous) << "curve " << b.x1 << "," << b.y1 << "," << b.x2 << "," << b.y2 << " frame " << i;
+      EXPECT_GE(f, previous) << "curve " << b.x1 << "," << b.y1 << "," << b.x2 << "," << b.y2 << " frame "
+                             << i;
       previous = f;
     }
     EXPECT_EQ(previous, 1.0f);

@@ -203,7 +203,8 @@ TEST(MotionBuffer, OutwardOverAHomewardIsFusedWithIt) {
   b.advance(12.0);
   EXPECT_LT(degrees_between(b.posture()[Bone::right_upper_arm], folded), 1e-4f);  // starts at Q_h
   b.advance(21.0);
-  EXPECT_LT(degrees_between(b.posture()[Bone::right_upper_arm], final_key("pointing", Bone::right_upper_arm)), 1e-4f);
+  EXPECT_LT(degrees_between(b.posture()[Bone::right_upper_arm], final_key("pointing", Bone::right_upper_arm)),
+            1e-4f);
   // The left arm went home on its own; the fusion is over.
   EXPECT_EQ(b.posture()[Bone::left_upper_arm], small_motion().neutral()[Bone::left_upper_arm]);
   EXPECT_EQ(describe(b, small_motion()), "");
@@ -253,7 +254,8 @@ TEST(MotionBuffer, ResampledMotionMeetsTheSameKeysAtStartAndEnd) {
   // The middle key (authored frame 4 of 0..9) lands at tick 4·24/9 of a 25-tick motion.
   authored.advance(4.0);
   slow.advance(4.0 * 24.0 / 9.0);
-  EXPECT_LT(degrees_between(slow.posture()[Bone::right_upper_arm], authored.posture()[Bone::right_upper_arm]), 1e-3f);
+  EXPECT_LT(degrees_between(slow.posture()[Bone::right_upper_arm], authored.posture()[Bone::right_upper_arm]),
+            1e-3f);
   authored.advance(9.0);
   slow.advance(24.0);
   EXPECT_EQ(slow.posture()[Bone::right_upper_arm], authored.posture()[Bone::right_upper_arm]);

@@ -12,12 +12,12 @@
 namespace rhp::motion {
 namespace {
 
-using ::testing::HasSubstr;
 using test::degrees_between;
 using test::kSmallMotionText;
 using test::replaced;
 using test::rot_z;
 using test::small_behavior;
+using ::testing::HasSubstr;
 
 Expected<MotionModel> from_text(const std::string& text) {
   return motion_model_from_text(text, "small.json", small_behavior());
@@ -71,7 +71,8 @@ TEST(MotionModel, OneKeyIsConstant) {
   const MotionClip& clip = pointing_outward(*m);
   const glm::quat key = clip.sample(body::Bone::right_upper_arm, 0.0f);
   EXPECT_LT(degrees_between(key, rot_z(30.0f)), 1e-4f);
-  for (float u : {-1.0f, 0.0f, 3.5f, 9.0f, 20.0f}) EXPECT_EQ(clip.sample(body::Bone::right_upper_arm, u), key) << u;
+  for (float u : {-1.0f, 0.0f, 3.5f, 9.0f, 20.0f})
+    EXPECT_EQ(clip.sample(body::Bone::right_upper_arm, u), key) << u;
   EXPECT_TRUE(clip.channel(body::Bone::right_upper_arm)->constant);
 }
 
@@ -84,9 +85,11 @@ TEST(MotionModel, TwoKeysInterpolateAlongTheWay) {
   const struct {
     float u;
     float degrees;
-  } table[] = {{-2.0f, 0.0f}, {0.0f, 0.0f}, {2.5f, 15.0f}, {5.0f, 30.0f}, {7.0f, 42.0f}, {10.0f, 60.0f}, {14.0f, 60.0f}};
+  } table[] = {{-2.0f, 0.0f}, {0.0f, 0.0f},   {2.5f, 15.0f}, {5.0f, 30.0f},
+               {7.0f, 42.0f}, {10.0f, 60.0f}, {14.0f, 60.0f}};
   for (const auto& row : table) {
-    EXPECT_LT(degrees_between(clip.sample(body::Bone::right_upper_arm, row.u), rot_z(row.degrees)), 1e-3f) << row.u;
+    EXPECT_LT(degrees_between(clip.sample(body::Bone::right_upper_arm, row.u), rot_z(row.degrees)), 1e-3f)
+        << row.u;
   }
   EXPECT_EQ(clip.sample(body::Bone::right_upper_arm, 0.0f), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
 }
@@ -120,10 +123,12 @@ TEST(MotionModel, KeysAreReproducedExactlyAtTheirFrames) {
 TEST(MotionModel, ConsecutiveKeysAreFlippedForTheShortWay) {
   // The second key is authored on the other hemisphere (-q is the same rotation).
   const glm::quat q = rot_z(40.0f);
-  const std::string second = "[" + std::to_string(-q.x) + ", " + std::to_string(-q.y) + ", " + std::to_string(-q.z) +
-                             ", " + std::to_string(-q.w) + "]";
-  auto m = from_text(with_pointing_outward(R"({"frames": 5, "keys": [{"frame": 0, "bones": {"rightUpperArm": [0, 0, 0, 1]}},
-      {"frame": 4, "bones": {"rightUpperArm": )" + second + "}}]}"));
+  const std::string second = "[" + std::to_string(-q.x) + ", " + std::to_string(-q.y) + ", " +
+                             std::to_string(-q.z) + ", " + std::to_string(-q.w) + "]";
+  auto m = from_text(
+      with_pointing_outward(R"({"frames": 5, "keys": [{"frame": 0, "bones": {"rightUpperArm": [0, 0, 0, 1]}},
+      {"frame": 4, "bones": {"rightUpperArm": )" +
+                            second + "}}]}"));
   ASSERT_TRUE(m.ok()) << m.error().message;
   const MotionClip& clip = pointing_outward(*m);
   const auto keys = clip.keys(*clip.channel(body::Bone::right_upper_arm));
@@ -195,8 +200,9 @@ TEST(MotionModel, DefaultHumanoidLoadsForTheDefaultBehaviorModel) {
   auto m = load_motion_model(test::source_dir() + "/assets/motion/humanoid.json", behavior);
   ASSERT_TRUE(m.ok()) << m.error().message;
   ASSERT_EQ(m->action_count(), behavior.actions().size());
-  for (const char* name : {"pointing", "hands_up", "raise_left_hand", "raise_right_hand", "head_turn", "walking",
-                           "folding_arms", "left_hand_to_waist", "right_hand_to_waist", "look_around"}) {
+  for (const char* name :
+       {"pointing", "hands_up", "raise_left_hand", "raise_right_hand", "head_turn", "walking", "folding_arms",
+        "left_hand_to_waist", "right_hand_to_waist", "look_around"}) {
     const auto id = behavior.find(name);
     ASSERT_TRUE(id.has_value()) << name;
     const ActionMotion& a = m->action(*id);
@@ -235,24 +241,30 @@ TEST(MotionModelErrors, UnknownBone) {
 }
 
 TEST(MotionModelErrors, DecreasingFrameNumbers) {
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "{\"frame\": 4, \"bones\": {\"rightUpperArm\"",
-                              "{\"frame\": 9, \"bones\": {\"rightUpperArm\"")),
-            "small.json: /actions/pointing/outward/keys/2/frame: frame 9 is not after the previous key's 9 (frames "
-            "must increase strictly)");
-  EXPECT_EQ(error_of(with_pointing_outward(R"({"frames": 10, "keys": [{"frame": 0}, {"frame": 6}, {"frame": 3}, {"frame": 9}]})")),
-            "small.json: /actions/pointing/outward/keys/2/frame: frame 3 is not after the previous key's 6 (frames "
-            "must increase strictly)");
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText, "{\"frame\": 4, \"bones\": {\"rightUpperArm\"",
+                        "{\"frame\": 9, \"bones\": {\"rightUpperArm\"")),
+      "small.json: /actions/pointing/outward/keys/2/frame: frame 9 is not after the previous key's 9 (frames "
+      "must increase strictly)");
+  EXPECT_EQ(
+      error_of(with_pointing_outward(
+          R"({"frames": 10, "keys": [{"frame": 0}, {"frame": 6}, {"frame": 3}, {"frame": 9}]})")),
+      "small.json: /actions/pointing/outward/keys/2/frame: frame 3 is not after the previous key's 6 (frames "
+      "must increase strictly)");
 }
 
 TEST(MotionModelErrors, FramesMustSpanTheMotion) {
   EXPECT_EQ(error_of(with_pointing_outward(R"({"frames": 10, "keys": [{"frame": 1}, {"frame": 9}]})")),
-            "small.json: /actions/pointing/outward/keys/0/frame: the first key is at frame 1; it must be at frame 0");
+            "small.json: /actions/pointing/outward/keys/0/frame: the first key is at frame 1; it must be at "
+            "frame 0");
   EXPECT_EQ(error_of(with_pointing_outward(R"({"frames": 10, "keys": [{"frame": 0}, {"frame": 8}]})")),
-            "small.json: /actions/pointing/outward/keys/1/frame: the last key is at frame 8; a 10-frame motion must "
+            "small.json: /actions/pointing/outward/keys/1/frame: the last key is at frame 8; a 10-frame "
+            "motion must "
             "end with a key at frame 9");
-  EXPECT_EQ(error_of(with_pointing_outward(R"({"frames": 10, "keys": [{"frame": 0}, {"frame": 12}]})")),
-            "small.json: /actions/pointing/outward/keys/1/frame: frame 12 is past the last frame 9 of a 10-frame "
-            "motion");
+  EXPECT_EQ(
+      error_of(with_pointing_outward(R"({"frames": 10, "keys": [{"frame": 0}, {"frame": 12}]})")),
+      "small.json: /actions/pointing/outward/keys/1/frame: frame 12 is past the last frame 9 of a 10-frame "
+      "motion");
   EXPECT_EQ(error_of(with_pointing_outward(R"({"frames": 1, "keys": [{"frame": 0}]})")),
             "small.json: /actions/pointing/outward/frames: frames 1 is outside 2..1800");
   EXPECT_EQ(error_of(with_pointing_outward(R"({"frames": 10.5, "keys": [{"frame": 0}]})")),
@@ -260,17 +272,19 @@ TEST(MotionModelErrors, FramesMustSpanTheMotion) {
 }
 
 TEST(MotionModelErrors, InfiniteOrZeroQuaternion) {
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"rightLowerArm\": {\"euler_deg\": [0, 10, 0]}",
-                              "\"rightLowerArm\": [0, 0, 0, 0]")),
-            "small.json: /actions/pointing/outward/keys/2/bones/rightLowerArm: quaternion is zero (or too short to "
-            "normalise)");
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText, "\"rightLowerArm\": {\"euler_deg\": [0, 10, 0]}",
+                        "\"rightLowerArm\": [0, 0, 0, 0]")),
+      "small.json: /actions/pointing/outward/keys/2/bones/rightLowerArm: quaternion is zero (or too short to "
+      "normalise)");
   // JSON has no infinity: a number too large for a double is refused by the parser.
   EXPECT_THAT(error_of(replaced(kSmallMotionText, "\"rightLowerArm\": {\"euler_deg\": [0, 10, 0]}",
                                 "\"rightLowerArm\": [0, 1e999, 0, 1]")),
               HasSubstr("small.json: number overflow parsing '1e999' (at byte "));
   EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"rightLowerArm\": {\"euler_deg\": [0, 10, 0]}",
                               "\"rightLowerArm\": {\"axis\": [0, 0, 0], \"deg\": 10}")),
-            "small.json: /actions/pointing/outward/keys/2/bones/rightLowerArm/axis: axis must be finite and non-zero");
+            "small.json: /actions/pointing/outward/keys/2/bones/rightLowerArm/axis: axis must be finite and "
+            "non-zero");
 }
 
 TEST(MotionModelErrors, NanQuaternionInRawData) {
@@ -281,9 +295,10 @@ TEST(MotionModelErrors, NanQuaternionInRawData) {
   auto m = build(*raw, small_behavior());
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(raw->actions[0].name, "folding_arms");  // actions come sorted by name
-  EXPECT_THAT(m.error().message, HasSubstr("small.json: /actions/folding_arms/outward/keys/1/bones/leftLowerArm: "
-                                           "quaternion ["));
-  EXPECT_THAT(m.error().message, HasSubstr("nan, ") );
+  EXPECT_THAT(m.error().message,
+              HasSubstr("small.json: /actions/folding_arms/outward/keys/1/bones/leftLowerArm: "
+                        "quaternion ["));
+  EXPECT_THAT(m.error().message, HasSubstr("nan, "));
   EXPECT_THAT(m.error().message, HasSubstr("] is not finite"));
 }
 
@@ -303,55 +318,72 @@ TEST(MotionModelErrors, MotionForAnActionTheBehaviorModelLacks) {
 }
 
 TEST(MotionModelErrors, BoneOutsideTheActionsParts) {
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"rightMiddleProximal\"", "\"leftMiddleProximal\"")),
-            "small.json: /actions/pointing/outward/keys/2/bones/leftMiddleProximal: bone \"leftMiddleProximal\" "
-            "(left_hand) is not in the parts of action \"pointing\" (right_arm, right_hand)");
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText, "\"rightMiddleProximal\"", "\"leftMiddleProximal\"")),
+      "small.json: /actions/pointing/outward/keys/2/bones/leftMiddleProximal: bone \"leftMiddleProximal\" "
+      "(left_hand) is not in the parts of action \"pointing\" (right_arm, right_hand)");
 }
 
 TEST(MotionModelErrors, BadBezier) {
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
-                              "\"frames\": 8, \"timing\": [1.5, 0, 0.5, 1], \"keys\": [\n        {\"frame\": 0},")),
-            "small.json: /actions/wave/outward/timing: Bezier control x1 = 1.5 is outside 0..1 (f must be monotone "
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText,
+                        "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
+                        "\"frames\": 8, \"timing\": [1.5, 0, 0.5, 1], \"keys\": [\n        {\"frame\": 0},")),
+      "small.json: /actions/wave/outward/timing: Bezier control x1 = 1.5 is outside 0..1 (f must be monotone "
+      "from 0 to 1)");
+  EXPECT_EQ(error_of(replaced(
+                kSmallMotionText,
+                "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
+                "\"frames\": 8, \"timing\": [0.2, -0.1, 0.5, 1], \"keys\": [\n        {\"frame\": 0},")),
+            "small.json: /actions/wave/outward/timing: Bezier control y1 = -0.1 is outside 0..1 (f must be "
+            "monotone "
             "from 0 to 1)");
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
-                              "\"frames\": 8, \"timing\": [0.2, -0.1, 0.5, 1], \"keys\": [\n        {\"frame\": 0},")),
-            "small.json: /actions/wave/outward/timing: Bezier control y1 = -0.1 is outside 0..1 (f must be monotone "
-            "from 0 to 1)");
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
-                              "\"frames\": 8, \"timing\": \"bouncy\", \"keys\": [\n        {\"frame\": 0},")),
-            "small.json: /actions/wave/outward/timing: unknown timing \"bouncy\" (linear, ease, ease-in, ease-out, "
-            "ease-in-out, or [x1, y1, x2, y2])");
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
-                              "\"frames\": 8, \"timing\": [0.2, 0.5, 1], \"keys\": [\n        {\"frame\": 0},")),
-            "small.json: /actions/wave/outward/timing: must be an array of 4 numbers");
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText,
+                        "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
+                        "\"frames\": 8, \"timing\": \"bouncy\", \"keys\": [\n        {\"frame\": 0},")),
+      "small.json: /actions/wave/outward/timing: unknown timing \"bouncy\" (linear, ease, ease-in, ease-out, "
+      "ease-in-out, or [x1, y1, x2, y2])");
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText,
+                        "\"frames\": 8, \"timing\": \"ease-in-out\", \"keys\": [\n        {\"frame\": 0},",
+                        "\"frames\": 8, \"timing\": [0.2, 0.5, 1], \"keys\": [\n        {\"frame\": 0},")),
+      "small.json: /actions/wave/outward/timing: must be an array of 4 numbers");
 }
 
 TEST(MotionModelErrors, BadFusionTiming) {
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"version\": 1,", "\"version\": 1, \"fusion_timing\": [0, 0, 2, 1],")),
-            "small.json: /fusion_timing: Bezier control x2 = 2 is outside 0..1 (f must be monotone from 0 to 1)");
-  auto m = from_text(replaced(kSmallMotionText, "\"version\": 1,", "\"version\": 1, \"fusion_timing\": \"ease-in-out\","));
+  EXPECT_EQ(
+      error_of(
+          replaced(kSmallMotionText, "\"version\": 1,", "\"version\": 1, \"fusion_timing\": [0, 0, 2, 1],")),
+      "small.json: /fusion_timing: Bezier control x2 = 2 is outside 0..1 (f must be monotone from 0 to 1)");
+  auto m = from_text(
+      replaced(kSmallMotionText, "\"version\": 1,", "\"version\": 1, \"fusion_timing\": \"ease-in-out\","));
   ASSERT_TRUE(m.ok()) << m.error().message;
   EXPECT_EQ(m->fusion_timing(), Bezier::ease_in_out());
   EXPECT_EQ(test::small_motion().fusion_timing(), Bezier::linear());  // the paper's f(i) = i/(M-1)
 }
 
 TEST(MotionModelErrors, HoldThatDoesNotLoop) {
-  const std::string message = error_of(replaced(
-      kSmallMotionText, "{\"frame\": 8, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [-20, 0, 0]}",
-      "{\"frame\": 8, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [5, 0, 0]}"));
-  EXPECT_THAT(message, HasSubstr("small.json: /actions/walking/hold: bone \"leftUpperLeg\" ends the hold loop 2"));
+  const std::string message = error_of(
+      replaced(kSmallMotionText, "{\"frame\": 8, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [-20, 0, 0]}",
+               "{\"frame\": 8, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [5, 0, 0]}"));
+  EXPECT_THAT(message,
+              HasSubstr("small.json: /actions/walking/hold: bone \"leftUpperLeg\" ends the hold loop 2"));
   EXPECT_THAT(message, HasSubstr(" degrees from where it starts (at most 2)"));
-  EXPECT_EQ(error_of(replaced(kSmallMotionText,
-                              "{\"frame\": 0, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [-20, 0, 0]}, "
-                              "\"rightUpperLeg\": {\"euler_deg\": [10, 0, 0]}}},\n        {\"frame\": 4",
-                              "{\"frame\": 0, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [-20, 0, 0]}, "
-                              "\"rightUpperLeg\": {\"euler_deg\": [10, 0, 0]}, \"leftFoot\": [0, 0, 0, 1]}},\n        {\"frame\": 4")),
-            "small.json: /actions/walking/hold: the hold drives bone \"leftFoot\", which the outward does not");
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText,
+                        "{\"frame\": 0, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [-20, 0, 0]}, "
+                        "\"rightUpperLeg\": {\"euler_deg\": [10, 0, 0]}}},\n        {\"frame\": 4",
+                        "{\"frame\": 0, \"bones\": {\"leftUpperLeg\": {\"euler_deg\": [-20, 0, 0]}, "
+                        "\"rightUpperLeg\": {\"euler_deg\": [10, 0, 0]}, \"leftFoot\": [0, 0, 0, 1]}},\n     "
+                        "   {\"frame\": 4")),
+      "small.json: /actions/walking/hold: the hold drives bone \"leftFoot\", which the outward does not");
 }
 
 TEST(MotionModelErrors, AimAtABoneTheOutwardDoesNotDrive) {
   EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"elbow\": \"rightLowerArm\"", "\"elbow\": \"rightHand\"")),
-            "small.json: /actions/pointing/aim/point/elbow: bone \"rightHand\" is not driven by the outward motion");
+            "small.json: /actions/pointing/aim/point/elbow: bone \"rightHand\" is not driven by the outward "
+            "motion");
 }
 
 TEST(MotionModelErrors, UnknownMentalParameter) {
@@ -363,14 +395,16 @@ TEST(MotionModelErrors, UnknownMentalParameter) {
 TEST(MotionModelErrors, SyntaxAndShape) {
   EXPECT_THAT(error_of("{\"format\": "),
               HasSubstr("small.json: parse error at line 1, column 12: syntax error while parsing value"));
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"format\": \"rhp.motion\"", "\"format\": \"rhp.behavior\"")),
-            "small.json: /format: unknown format \"rhp.behavior\" (expected \"rhp.motion\")");
+  EXPECT_EQ(
+      error_of(replaced(kSmallMotionText, "\"format\": \"rhp.motion\"", "\"format\": \"rhp.behavior\"")),
+      "small.json: /format: unknown format \"rhp.behavior\" (expected \"rhp.motion\")");
   EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"version\": 1", "\"version\": 2")),
             "small.json: /version: unsupported version 2 (this build reads version 1)");
   EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"aim\": {\"look\"", "\"aims\": {\"look\"")),
             "small.json: /actions/head_turn/aims: unknown key");
-  EXPECT_EQ(error_of(replaced(kSmallMotionText, "\"homeward\": {\"frames\": 6, \"timing\": \"ease-in-out\", "
-                                                "\"keys\": [{\"frame\": 0}, {\"frame\": 5}]},",
+  EXPECT_EQ(error_of(replaced(kSmallMotionText,
+                              "\"homeward\": {\"frames\": 6, \"timing\": \"ease-in-out\", "
+                              "\"keys\": [{\"frame\": 0}, {\"frame\": 5}]},",
                               "")),
             "small.json: /actions/head_turn: missing \"homeward\"");
   EXPECT_EQ(error_of("[1, 2]"), "small.json: /: must be an object");

@@ -44,7 +44,8 @@ TEST(Segment, MatchesSlerpAlongTheWay) {
   const Case cases[] = {
       {glm::quat(1.0f, 0.0f, 0.0f, 0.0f), rot_z(90.0f)},
       {rot_z(-30.0f), from_axis_angle({1.0f, 1.0f, 0.0f}, 2.5f)},
-      {glm::normalize(glm::quat(0.3f, -0.5f, 0.6f, 0.2f)), glm::normalize(glm::quat(-0.4f, 0.1f, 0.8f, -0.3f))},
+      {glm::normalize(glm::quat(0.3f, -0.5f, 0.6f, 0.2f)),
+       glm::normalize(glm::quat(-0.4f, 0.1f, 0.8f, -0.3f))},
       {from_axis_angle({0.0f, 1.0f, 0.0f}, 3.1f), from_axis_angle({0.0f, 1.0f, 0.0f}, -3.1f)},
   };
   for (const Case& c : cases) {
@@ -81,7 +82,8 @@ TEST(Blend, EndsAndShortWay) {
   const glm::quat b = rot_z(80.0f);
   EXPECT_EQ(blend(a, b, 0.0f), a);
   EXPECT_LT(degrees_between(blend(a, b, 1.0f), b), 1e-4f);
-  EXPECT_LT(degrees_between(blend(glm::quat(1.0f, 0.0f, 0.0f, 0.0f), rot_z(350.0f), 0.5f), rot_z(-5.0f)), 1e-3f);
+  EXPECT_LT(degrees_between(blend(glm::quat(1.0f, 0.0f, 0.0f, 0.0f), rot_z(350.0f), 0.5f), rot_z(-5.0f)),
+            1e-3f);
   // Either sign of the target is the same rotation.
   EXPECT_LT(degrees_between(blend(a, -b, 0.5f), rot_z(45.0f)), 1e-3f);
 }

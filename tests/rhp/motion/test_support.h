@@ -5,9 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <string>
-
 #include <glm/gtc/quaternion.hpp>
+#include <string>
 
 #include "rhp/behavior/behavior_model.h"
 #include "rhp/motion/motion_model.h"
@@ -23,8 +22,10 @@ inline std::string source_dir() {
   return dir != nullptr ? dir : RHP_SOURCE_DIR;
 }
 
-inline behavior::RawBehaviorModel::RawAction raw_action(const std::string& name, std::vector<std::string> parts,
-                                                        const std::string& symbol, const std::string& side = "") {
+inline behavior::RawBehaviorModel::RawAction raw_action(const std::string& name,
+                                                        std::vector<std::string> parts,
+                                                        const std::string& symbol,
+                                                        const std::string& side = "") {
   behavior::RawBehaviorModel::RawAction a;
   a.name = name;
   a.parts = std::move(parts);

@@ -107,7 +107,8 @@ TEST(SymbolCodec, MixedMessageKeepsOrder) {
   const std::vector<Symbol> symbols = {Symbol::say(12), Symbol::pointing_toward(0, 0, -127),
                                        Symbol::hands_up().released(), Symbol::head_turn_by(0, 0)};
   const Bytes bytes = encode(symbols);
-  EXPECT_EQ(bytes, (Bytes{0x01, 0x04, 0x07, 0x0c, 0x00, 0x40, 0x00, 0x00, 0x81, 0x11, 0x43, 0x00, 0x00, 0x00}));
+  EXPECT_EQ(bytes,
+            (Bytes{0x01, 0x04, 0x07, 0x0c, 0x00, 0x40, 0x00, 0x00, 0x81, 0x11, 0x43, 0x00, 0x00, 0x00}));
   SymbolList out;
   ASSERT_TRUE(rhp::symbol::decode_symbols(bytes, out).ok());
   ASSERT_EQ(out.size(), 4u);
@@ -140,12 +141,20 @@ TEST(SymbolCodec, DecodeRefusesBadBytesWithTheReason) {
   const std::vector<DecodeError> cases = {
       {"empty", {}, "symbol message: truncated: needs 1 more bytes, has 0 at byte 0"},
       {"no count", {0x01}, "symbol message: truncated: needs 1 more bytes, has 0 at byte 1"},
-      {"version 0", {0x00, 0x00}, "symbol message: unsupported version 0 (this build reads version 1) at byte 1"},
-      {"version 2", {0x02, 0x00}, "symbol message: unsupported version 2 (this build reads version 1) at byte 1"},
+      {"version 0",
+       {0x00, 0x00},
+       "symbol message: unsupported version 0 (this build reads version 1) at byte 1"},
+      {"version 2",
+       {0x02, 0x00},
+       "symbol message: unsupported version 2 (this build reads version 1) at byte 1"},
       {"count over cap", {0x01, 0x09}, "symbol message: symbol count 9 is over the limit of 8 at byte 2"},
-      {"huge count", {0x01, 0xff, 0x7f}, "symbol message: symbol count 16383 is over the limit of 8 at byte 3"},
+      {"huge count",
+       {0x01, 0xff, 0x7f},
+       "symbol message: symbol count 16383 is over the limit of 8 at byte 3"},
       {"over-long count", {0x01, 0x81, 0x00}, "symbol message: over-long varint at byte 3"},
-      {"missing symbol", {0x01, 0x02, 0x01}, "symbol message: truncated: needs 1 more bytes, has 0 at byte 3"},
+      {"missing symbol",
+       {0x01, 0x02, 0x01},
+       "symbol message: truncated: needs 1 more bytes, has 0 at byte 3"},
       {"truncated walking",
        {0x01, 0x01, 0x04, 0x78},
        "symbol message: truncated: needs 2 more bytes, has 1 at byte 3"},
@@ -154,14 +163,18 @@ TEST(SymbolCodec, DecodeRefusesBadBytesWithTheReason) {
        "symbol message: truncated: needs 1 more bytes, has 0 at byte 5"},
       {"unknown label 8", {0x01, 0x01, 0x08}, "symbol message: symbol 0: unknown label 8 at byte 3"},
       {"unknown label 15", {0x01, 0x01, 0x0f}, "symbol message: symbol 0: unknown label 15 at byte 3"},
-      {"unknown form", {0x01, 0x01, 0x60, 0x01}, "symbol message: symbol 0: pointing: unknown form 3 at byte 3"},
+      {"unknown form",
+       {0x01, 0x01, 0x60, 0x01},
+       "symbol message: symbol 0: pointing: unknown form 3 at byte 3"},
       {"form not taken",
        {0x01, 0x01, 0x41},
        "symbol message: symbol 0: hands_up: does not take form direction at byte 3"},
       {"participant form on walking",
        {0x01, 0x01, 0x24},
        "symbol message: symbol 0: walking: does not take form participant at byte 3"},
-      {"reserved bit", {0x01, 0x01, 0x81}, "symbol message: symbol 0: reserved header bit 7 is set at byte 3"},
+      {"reserved bit",
+       {0x01, 0x01, 0x81},
+       "symbol message: symbol 0: reserved header bit 7 is set at byte 3"},
       {"participant 16",
        {0x01, 0x01, 0x20, 0x10},
        "symbol message: symbol 0: pointing: participant 16 is out of range 0..15 at byte 4"},
@@ -198,9 +211,7 @@ TEST(SymbolCodec, DecodeRefusesBadBytesWithTheReason) {
       {"token 65535",
        {0x01, 0x01, 0x07, 0xff, 0xff},
        "symbol message: symbol 0: say: token 65535 is over 32767 at byte 5"},
-      {"second symbol bad",
-       {0x01, 0x02, 0x01, 0x09},
-       "symbol message: symbol 1: unknown label 9 at byte 4"},
+      {"second symbol bad", {0x01, 0x02, 0x01, 0x09}, "symbol message: symbol 1: unknown label 9 at byte 4"},
       {"trailing byte", {0x01, 0x00, 0xaa}, "symbol message: 1 trailing bytes at byte 2"},
       {"trailing after symbol", {0x01, 0x01, 0x01, 0x00, 0x00}, "symbol message: 2 trailing bytes at byte 3"},
   };

@@ -16,8 +16,8 @@ using rhp::symbol::TargetForm;
 using ::testing::HasSubstr;
 
 TEST(Label, NamesRoundTrip) {
-  const std::vector<std::string> names = {"pointing",     "hands_up",      "raise_hand", "head_turn",
-                                          "walking",      "folding_arms", "hand_to_waist", "say"};
+  const std::vector<std::string> names = {"pointing", "hands_up",     "raise_hand",    "head_turn",
+                                          "walking",  "folding_arms", "hand_to_waist", "say"};
   ASSERT_EQ(names.size(), static_cast<std::size_t>(rhp::symbol::kLabelCount));
   for (int i = 0; i < rhp::symbol::kLabelCount; ++i) {
     const auto l = static_cast<Label>(i);
@@ -138,7 +138,8 @@ TEST(Validate, RefusesWithTheFirstProblemNamed) {
   };
   const std::vector<Case> cases = {
       {with(Symbol::hands_up(), [](Symbol& s) { s.label = static_cast<Label>(8); }), "unknown label 8"},
-      {with(Symbol::hands_up(), [](Symbol& s) { s.edge = static_cast<Edge>(2); }), "hands_up: unknown edge 2"},
+      {with(Symbol::hands_up(), [](Symbol& s) { s.edge = static_cast<Edge>(2); }),
+       "hands_up: unknown edge 2"},
       {with(Symbol::pointing_at(1), [](Symbol& s) { s.form = static_cast<TargetForm>(3); }),
        "pointing: unknown form 3"},
       {with(Symbol::hands_up(), [](Symbol& s) { s.form = TargetForm::direction; }),

@@ -49,10 +49,11 @@ Symbol untargeted(Label l) {
 
 // Every label and form, with non-zero parameters so zeroing shows.
 std::vector<Symbol> one_of_each() {
-  return {Symbol::pointing_at(3),       Symbol::pointing_toward(12, -3, 120), untargeted(Label::pointing),
-          Symbol::hands_up(),           Symbol::raise_hand(Side::right),      Symbol::head_turn_to(2),
-          Symbol::head_turn_by(30, -5), untargeted(Label::head_turn),         Symbol::walking(120, -40, 30, 5),
-          Symbol::folding_arms(),       Symbol::hand_to_waist(Side::left),    Symbol::say(7)};
+  return {
+      Symbol::pointing_at(3),       Symbol::pointing_toward(12, -3, 120), untargeted(Label::pointing),
+      Symbol::hands_up(),           Symbol::raise_hand(Side::right),      Symbol::head_turn_to(2),
+      Symbol::head_turn_by(30, -5), untargeted(Label::head_turn),         Symbol::walking(120, -40, 30, 5),
+      Symbol::folding_arms(),       Symbol::hand_to_waist(Side::left),    Symbol::say(7)};
 }
 
 TEST(Parameter, NamesAndLabelsMatchTheTable) {
@@ -124,7 +125,8 @@ TEST(TransferRules, ApplyUnderTheDefaultSituations) {
   for (const Symbol& s : one_of_each()) {
     if (s.label == Label::walking) continue;
     for (const Situation* situation : {&seated, &standing, &dance}) {
-      EXPECT_EQ(rhp::symbol::apply(*situation, s), s) << situation->name() << " " << rhp::symbol::to_string(s);
+      EXPECT_EQ(rhp::symbol::apply(*situation, s), s)
+          << situation->name() << " " << rhp::symbol::to_string(s);
       EXPECT_EQ(rhp::symbol::apply(*situation, s.released()), s.released()) << situation->name();
     }
   }
@@ -214,14 +216,12 @@ TEST(TransferRules, CanonicalBytesAreExact) {
   rhp::BinaryWriter w(bytes);
   rules.write_canonical(w);
   const std::vector<std::uint8_t> expected = {
-      0x01, 0x01, 0x02, 'a', 'b',
-      0x00, 0x00,  // pointing
-      0x01, 0x00,  // hands_up
-      0x00, 0x00,  // raise_hand
-      0x01, 0x0c,  // head_turn: yaw (bit 2) | pitch (bit 3)
-      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-      0x40, 0x00,  // raw parts: left_leg (bit 6)
-      0x02,        // rate divisor
+      0x01, 0x01, 0x02, 'a',  'b',  0x00, 0x00,                    // pointing
+      0x01, 0x00,                                                  // hands_up
+      0x00, 0x00,                                                  // raise_hand
+      0x01, 0x0c,                                                  // head_turn: yaw (bit 2) | pitch (bit 3)
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x40, 0x00,  // raw parts: left_leg (bit 6)
+      0x02,                                                        // rate divisor
   };
   EXPECT_EQ(bytes, expected);
   EXPECT_EQ(rules.checksum(), rhp::checksum(bytes));
@@ -280,7 +280,8 @@ std::string situation_with(const std::string& body) {
 TEST(TransferRules, RefusesBadFilesNamingFileAndLocation) {
   const std::string ok = R"({"name": "seated", "symbols": {}})";
   std::string many = R"({"version": 1, "situations": [)";
-  for (int i = 0; i < 33; ++i) many += std::string(i ? "," : "") + R"({"name": "s)" + std::to_string(i) + R"(", "symbols": {}})";
+  for (int i = 0; i < 33; ++i)
+    many += std::string(i ? "," : "") + R"({"name": "s)" + std::to_string(i) + R"(", "symbols": {}})";
   many += "]}";
   const std::vector<BadCase> cases = {
       {"syntax", R"({"version": 1,)",
@@ -301,10 +302,12 @@ TEST(TransferRules, RefusesBadFilesNamingFileAndLocation) {
       {"too many situations", many, "bad.json: /situations: 33 situations, the limit is 32"},
       {"situation string", situation_with(R"("seated")"), "bad.json: /situations/0: must be an object"},
       {"missing name", situation_with(R"({"symbols": {}})"), "bad.json: /situations/0: missing \"name\""},
-      {"missing symbols", situation_with(ok + R"(, {"name": "x"})"), "bad.json: /situations/1: missing \"symbols\""},
+      {"missing symbols", situation_with(ok + R"(, {"name": "x"})"),
+       "bad.json: /situations/1: missing \"symbols\""},
       {"unknown situation key", situation_with(R"({"name": "x", "symbols": {}, "speed": 1})"),
        "bad.json: /situations/0: unknown key \"speed\""},
-      {"name number", situation_with(R"({"name": 3, "symbols": {}})"), "bad.json: /situations/0/name: must be a string"},
+      {"name number", situation_with(R"({"name": 3, "symbols": {}})"),
+       "bad.json: /situations/0/name: must be a string"},
       {"name capitals", situation_with(R"({"name": "Seated", "symbols": {}})"),
        "bad.json: /situations/0/name: situation name \"Seated\" must be 1..32 characters of a-z, 0-9 and _"},
       {"name empty", situation_with(R"({"name": "", "symbols": {}})"),
@@ -323,16 +326,20 @@ TEST(TransferRules, RefusesBadFilesNamingFileAndLocation) {
       {"parameter number", situation_with(R"({"name": "x", "symbols": {"walking": ["position", 2]}})"),
        "bad.json: /situations/0/symbols/walking/1: must be a string"},
       {"unknown parameter", situation_with(ok + R"(, {"name": "x", "symbols": {"walking": ["speed"]}})"),
-       "bad.json: /situations/1/symbols/walking/0: unknown parameter \"speed\" for walking (walking has: position, "
+       "bad.json: /situations/1/symbols/walking/0: unknown parameter \"speed\" for walking (walking has: "
+       "position, "
        "velocity)"},
       {"parameter of another label", situation_with(R"({"name": "x", "symbols": {"hands_up": ["yaw"]}})"),
-       "bad.json: /situations/0/symbols/hands_up/0: unknown parameter \"yaw\" for hands_up (hands_up has: none)"},
+       "bad.json: /situations/0/symbols/hands_up/0: unknown parameter \"yaw\" for hands_up (hands_up has: "
+       "none)"},
       {"side is not withholdable", situation_with(R"({"name": "x", "symbols": {"raise_hand": ["side"]}})"),
-       "bad.json: /situations/0/symbols/raise_hand/0: unknown parameter \"side\" for raise_hand (raise_hand has: "
+       "bad.json: /situations/0/symbols/raise_hand/0: unknown parameter \"side\" for raise_hand (raise_hand "
+       "has: "
        "none)"},
       {"duplicate parameter", situation_with(R"({"name": "x", "symbols": {"head_turn": ["yaw", "yaw"]}})"),
        "bad.json: /situations/0/symbols/head_turn/1: parameter \"yaw\" listed twice"},
-      {"duplicate label", situation_with(R"({"name": "x", "symbols": {"walking": [], "say": [], "walking": []}})"),
+      {"duplicate label",
+       situation_with(R"({"name": "x", "symbols": {"walking": [], "say": [], "walking": []}})"),
        "bad.json: /situations/0/symbols: duplicate key \"walking\""},
       {"duplicate top key", R"({"version": 1, "version": 1, "situations": []})",
        "bad.json: (root): duplicate key \"version\""},
@@ -340,7 +347,8 @@ TEST(TransferRules, RefusesBadFilesNamingFileAndLocation) {
        "bad.json: /a~1b~0: duplicate key \"k\""},
       {"raw not object", situation_with(R"({"name": "x", "symbols": {}, "raw": ["head"]})"),
        "bad.json: /situations/0/raw: must be an object"},
-      {"raw unknown key", situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate": 2}})"),
+      {"raw unknown key",
+       situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate": 2}})"),
        "bad.json: /situations/0/raw: unknown key \"rate\""},
       {"raw missing parts", situation_with(R"({"name": "x", "symbols": {}, "raw": {"rate_divisor": 2}})"),
        "bad.json: /situations/0/raw: missing \"parts\""},
@@ -349,23 +357,30 @@ TEST(TransferRules, RefusesBadFilesNamingFileAndLocation) {
       {"unknown part", situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head", "tail"]}})"),
        "bad.json: /situations/0/raw/parts/1: unknown body part \"tail\" (body parts: head, torso, left_arm, "
        "right_arm, left_hand, right_hand, left_leg, right_leg)"},
-      {"duplicate part", situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["left_leg", "left_leg"]}})"),
+      {"duplicate part",
+       situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["left_leg", "left_leg"]}})"),
        "bad.json: /situations/0/raw/parts/1: body part \"left_leg\" listed twice"},
-      {"divisor 0", situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": 0}})"),
+      {"divisor 0",
+       situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": 0}})"),
        "bad.json: /situations/0/raw/rate_divisor: 0 is outside 1..60"},
-      {"divisor 61", situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": 61}})"),
+      {"divisor 61",
+       situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": 61}})"),
        "bad.json: /situations/0/raw/rate_divisor: 61 is outside 1..60"},
-      {"divisor -1", situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": -1}})"),
+      {"divisor -1",
+       situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": -1}})"),
        "bad.json: /situations/0/raw/rate_divisor: -1 is outside 1..60"},
       {"divisor huge",
-       situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": 18446744073709551615}})"),
+       situation_with(
+           R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": 18446744073709551615}})"),
        "bad.json: /situations/0/raw/rate_divisor: 9223372036854775807 is outside 1..60"},
       {"divisor fraction",
        situation_with(R"({"name": "x", "symbols": {}, "raw": {"parts": ["head"], "rate_divisor": 1.5}})"),
        "bad.json: /situations/0/raw/rate_divisor: must be an integer"},
       {"velocity with raw leg",
-       situation_with(R"({"name": "x", "symbols": {"walking": ["position", "velocity"]}, "raw": {"parts": ["right_leg"]}})"),
-       "bad.json: /situations/0/symbols/walking/1: walking \"velocity\" synthesises right_leg, which this situation "
+       situation_with(
+           R"({"name": "x", "symbols": {"walking": ["position", "velocity"]}, "raw": {"parts": ["right_leg"]}})"),
+       "bad.json: /situations/0/symbols/walking/1: walking \"velocity\" synthesises right_leg, which this "
+       "situation "
        "sends raw; withhold it or send those parts as symbols"},
   };
   for (const auto& c : cases) {
@@ -382,13 +397,15 @@ TEST(TransferRules, BuildNamesLocationsOfHandMadeRawRules) {
   raw.situations.push_back({"", "bad", {{"walking", {"position"}}, {"walking", {}}}, {}, 1});
   auto rules = rhp::symbol::build(raw);
   ASSERT_FALSE(rules.ok());
-  EXPECT_EQ(rules.error().message, "made in code: /situations/1/symbols: symbol label \"walking\" listed twice");
+  EXPECT_EQ(rules.error().message,
+            "made in code: /situations/1/symbols: symbol label \"walking\" listed twice");
 
   raw.situations.pop_back();
   raw.situations.push_back({"", "bad", {{"hands_up", {"\xff"}}}, {}, 1});
   rules = rhp::symbol::build(raw);
   ASSERT_FALSE(rules.ok());
-  EXPECT_THAT(rules.error().message, StartsWith("made in code: /situations/1/symbols/hands_up/0: unknown parameter"));
+  EXPECT_THAT(rules.error().message,
+              StartsWith("made in code: /situations/1/symbols/hands_up/0: unknown parameter"));
 
   raw.situations.pop_back();
   raw.situations[0].raw_rate_divisor = 7;  // without raw parts it is canonicalised away
@@ -401,8 +418,8 @@ class TransferRulesFile : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
-           ("rhp_transfer_rules_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("rhp_transfer_rules_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -415,12 +432,14 @@ class TransferRulesFile : public ::testing::Test {
 };
 
 TEST_F(TransferRulesFile, MessagesNameThePath) {
-  const std::string path = write("rules.json", situation_with(R"({"name": "x", "symbols": {"walking": ["speed"]}})"));
+  const std::string path =
+      write("rules.json", situation_with(R"({"name": "x", "symbols": {"walking": ["speed"]}})"));
   auto rules = rhp::symbol::load_transfer_rules(path);
   ASSERT_FALSE(rules.ok());
   EXPECT_EQ(rules.error().message,
-            path + ": /situations/0/symbols/walking/0: unknown parameter \"speed\" for walking (walking has: "
-                   "position, velocity)");
+            path +
+                ": /situations/0/symbols/walking/0: unknown parameter \"speed\" for walking (walking has: "
+                "position, velocity)");
 }
 
 TEST_F(TransferRulesFile, MissingFileIsAnError) {
@@ -435,7 +454,8 @@ TEST_F(TransferRulesFile, OversizedFileIsRefusedUnread) {
   const std::string path = write("big.json", std::string(rhp::symbol::kMaxTransferRulesFileBytes + 1, ' '));
   auto rules = rhp::symbol::load_transfer_rules(path);
   ASSERT_FALSE(rules.ok());
-  EXPECT_EQ(rules.error().message, path + ": 1048577 bytes is over the limit of 1048576 for a transfer rules file");
+  EXPECT_EQ(rules.error().message,
+            path + ": 1048577 bytes is over the limit of 1048576 for a transfer rules file");
 }
 
 }  // namespace
