@@ -119,8 +119,10 @@ bool run_runtime_bench(const RuntimeBenchConfig& config, RuntimeBenchResult& res
     error = behavior.error().message;
     return false;
   }
-  auto world = std::make_unique<World>(
-      World{std::move(*behavior), {}, {}, {}, 0, 0, 0, 0, config.incremental_local_to_model, config.busy});
+  auto world = std::make_unique<World>();
+  world->behavior = std::move(*behavior);
+  world->incremental = config.incremental_local_to_model;
+  world->busy = config.busy;
   auto motion_model = motion::load_motion_model(config.motion_path, world->behavior);
   if (!motion_model) {
     error = motion_model.error().message;
