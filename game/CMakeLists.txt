@@ -1,1 +1,6 @@
+foreach(part render present)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
 add_subdirectory(app)
