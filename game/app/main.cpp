@@ -17,6 +17,7 @@ void print_usage(std::FILE* to) {
                "commands:\n"
                "  demo     headless demo of the avatar runtime: planned actions and motions\n"
                "  bench    benchmarks (rhp bench runtime --avatars 1000 [--json])\n"
+               "  pack     avatar packs: rhp pack check DIR|FILE.glb\n"
                "  help     this text\n"
                "\n"
                "Run `rhp <command> --help` for its options.\n");
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "demo") return rhp::app::run_demo(args);
   if (command == "bench") return rhp::app::run_bench(args);
+  if (command == "pack") return rhp::app::run_pack(args);
   if (command == "help" || command == "--help" || command == "-h") {
     print_usage(stdout);
     return 0;

@@ -1,0 +1,22 @@
+#include "game/app/site_assets.h"
+
+#include "game/app/commands.h"
+
+namespace rhp::app {
+
+Expected<SiteModels> load_site_models() {
+  SiteModels models;
+  auto behavior = behavior::load_behavior_model(asset_dir() + "/behavior/default.json");
+  if (!behavior.ok()) return behavior.error();
+  models.behavior = std::make_shared<const behavior::BehaviorModel>(std::move(behavior).value());
+  auto motion = motion::load_motion_model(asset_dir() + "/motion/humanoid.json", *models.behavior);
+  if (!motion.ok()) return motion.error();
+  models.humanoid_motion = std::make_shared<const motion::MotionModel>(std::move(motion).value());
+  return models;
+}
+
+Expected<game::present::PackLibrary> load_pack_library(const SiteModels& models) {
+  return game::present::PackLibrary::load(asset_dir() + "/avatars", models.pack_context());
+}
+
+}  // namespace rhp::app
