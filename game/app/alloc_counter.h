@@ -3,8 +3,11 @@
 // frame allocates nothing.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace rhp::app {
 std::uint64_t allocation_count();
+// Heap bytes allocated through operator new and not yet freed.
+std::size_t live_heap_bytes();
 }

@@ -17,3 +17,22 @@ set_tests_properties(e2e.unknown_command PROPERTIES WILL_FAIL TRUE)
 add_test(NAME e2e.bench_bad_model COMMAND rhp bench runtime --avatars 2 --behavior /nonexistent/behavior.json)
 set_tests_properties(e2e.bench_bad_model PROPERTIES
   PASS_REGULAR_EXPRESSION "/nonexistent/behavior.json")
+
+# Avatar packs: the bundled ones pass; a bad one lists every problem with its place.
+foreach(pack human robot fish)
+  add_test(NAME e2e.pack_check_${pack} COMMAND rhp pack check ${PROJECT_SOURCE_DIR}/assets/avatars/${pack})
+  set_tests_properties(e2e.pack_check_${pack} PROPERTIES PASS_REGULAR_EXPRESSION "\nok: " FAIL_REGULAR_EXPRESSION "error: ")
+endforeach()
+add_test(NAME e2e.pack_check_bad COMMAND rhp pack check ${PROJECT_SOURCE_DIR}/tests/data/packs/bad_manifest)
+set_tests_properties(e2e.pack_check_bad PROPERTIES
+  PASS_REGULAR_EXPRESSION "/name: must be.*/figure: .* may not leave the pack folder.*/bones/hips: must be a string.*/display_colour: must be .*refused: .*\\(4 problems\\)")
+add_test(NAME e2e.pack_check_bare_figure COMMAND rhp pack check ${PROJECT_SOURCE_DIR}/assets/avatars/robot/robot.glb)
+set_tests_properties(e2e.pack_check_bare_figure PROPERTIES
+  PASS_REGULAR_EXPRESSION "humanoid bones from auto: [0-9]+ mapped: hips=mixamorig:Hips.*\nok: ")
+
+add_test(NAME e2e.bench_palette_json COMMAND rhp bench palette --avatars 40 --min-time 0.05 --json)
+set_tests_properties(e2e.bench_palette_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "^\\{\"benchmark\":\"palette\",\"avatars\":40,\"joints\":[0-9]+,\"frames\":[0-9]+,\"us_per_frame\":[0-9.]+,\"allocs_per_frame\":0\\.000\\}")
+add_test(NAME e2e.bench_packs_json COMMAND rhp bench packs --json)
+set_tests_properties(e2e.bench_packs_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"pack\":\"human\".*\"pack\":\"robot\".*\"pack\":\"fish\".*\"heap_bytes\":[1-9]")

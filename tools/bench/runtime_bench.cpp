@@ -12,6 +12,7 @@
 #include "rhp/body/pose.h"
 #include "rhp/motion/avatar_motion.h"
 #include "rhp/motion/motion_model.h"
+#include "tools/bench/bench_support.h"
 
 namespace rhp::bench {
 namespace {
@@ -146,39 +147,20 @@ bool run_runtime_bench(const RuntimeBenchConfig& config, RuntimeBenchResult& res
   std::uint64_t events = 0;
   std::uint64_t driven = 0;
   std::uint64_t recomputed = 0;
-  double seconds = 0.0;
-  benchmark::RegisterBenchmark(
-      "runtime/avatar_frames",
-      [&](benchmark::State& state) {
-        const std::uint64_t allocs_before = config.allocation_count ? config.allocation_count() : 0;
-        const std::uint64_t events_before = world->events;
-        const std::uint64_t driven_before = world->driven_bones;
-        const std::uint64_t recomputed_before = world->recomputed_bones;
-        for (auto _ : state) world->frame();
-        const std::uint64_t allocs_after = config.allocation_count ? config.allocation_count() : 0;
-        // Google Benchmark runs the function several times while it settles the
-        // iteration count; the last run (the longest) is the one reported.
-        frames = static_cast<std::int64_t>(state.iterations());
-        allocations = allocs_after - allocs_before;
-        events = world->events - events_before;
-        driven = world->driven_bones - driven_before;
-        recomputed = world->recomputed_bones - recomputed_before;
-        state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(world->avatars.size()));
-      })
-      ->Unit(benchmark::kNanosecond)
-      ->MinTime(config.min_time_s)
-      ->UseRealTime();
-
-  struct Capture : benchmark::BenchmarkReporter {
-    double* seconds;
-    explicit Capture(double* s) : seconds(s) {}
-    bool ReportContext(const Context&) override { return true; }
-    void ReportRuns(const std::vector<Run>& runs) override {
-      for (const Run& r : runs) *seconds = r.real_accumulated_time;
-    }
-  } capture(&seconds);
-  benchmark::RunSpecifiedBenchmarks(&capture);
-  benchmark::ClearRegisteredBenchmarks();
+  const double seconds = run_one_benchmark("runtime/avatar_frames", config.min_time_s, [&](benchmark::State& state) {
+    const std::uint64_t allocs_before = config.allocation_count ? config.allocation_count() : 0;
+    const std::uint64_t events_before = world->events;
+    const std::uint64_t driven_before = world->driven_bones;
+    const std::uint64_t recomputed_before = world->recomputed_bones;
+    for (auto _ : state) world->frame();
+    const std::uint64_t allocs_after = config.allocation_count ? config.allocation_count() : 0;
+    frames = static_cast<std::int64_t>(state.iterations());
+    allocations = allocs_after - allocs_before;
+    events = world->events - events_before;
+    driven = world->driven_bones - driven_before;
+    recomputed = world->recomputed_bones - recomputed_before;
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(world->avatars.size()));
+  });
 
   if (frames <= 0) {
     error = "benchmark did not run";
