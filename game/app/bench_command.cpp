@@ -25,7 +25,9 @@ int usage() {
       "  CPU time per frame to retarget every avatar's pose onto its pack's skeleton\n"
       "  and compute its skinning palette.\n"
       "usage: rhp bench packs [--json]\n"
-      "  Load time (median of 9) and heap held by each bundled avatar pack.\n");
+      "  Load time (median of 9) and heap held by each bundled avatar pack.\n"
+      "usage: rhp bench render [--scene stage|classroom] [--count N] [--size WxH] [--json] ...\n"
+      "  Frames per second offscreen (see rhp render --help for the scene options).\n");
   return 2;
 }
 
@@ -58,6 +60,7 @@ int run_packs_bench(const std::vector<std::string>& args);
 int run_bench(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "palette") return run_palette_bench(args);
   if (!args.empty() && args[0] == "packs") return run_packs_bench(args);
+  if (!args.empty() && args[0] == "render") return run_render_bench(args);
   if (args.empty() || args[0] != "runtime") return usage();
   bench::RuntimeBenchConfig config;
   config.behavior_path = asset_dir() + "/behavior/default.json";

@@ -10,6 +10,8 @@ namespace rhp::app {
 int run_demo(const std::vector<std::string>& args);
 int run_bench(const std::vector<std::string>& args);
 int run_pack(const std::vector<std::string>& args);
+int run_render(const std::vector<std::string>& args);
+int run_render_bench(const std::vector<std::string>& args);
 
 // Where the default assets are: $RHP_ASSETS, else the source tree's assets/.
 std::string asset_dir();

@@ -18,6 +18,7 @@ void print_usage(std::FILE* to) {
                "  demo     headless demo of the avatar runtime: planned actions and motions\n"
                "  bench    benchmarks (rhp bench runtime --avatars 1000 [--json])\n"
                "  pack     avatar packs: rhp pack check DIR|FILE.glb\n"
+               "  render   draw a scene to a PNG or a window (rhp render --scene classroom --screenshot out.png)\n"
                "  help     this text\n"
                "\n"
                "Run `rhp <command> --help` for its options.\n");
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   if (command == "demo") return rhp::app::run_demo(args);
   if (command == "bench") return rhp::app::run_bench(args);
   if (command == "pack") return rhp::app::run_pack(args);
+  if (command == "render") return rhp::app::run_render(args);
   if (command == "help" || command == "--help" || command == "-h") {
     print_usage(stdout);
     return 0;

@@ -36,3 +36,31 @@ set_tests_properties(e2e.bench_palette_json PROPERTIES
 add_test(NAME e2e.bench_packs_json COMMAND rhp bench packs --json)
 set_tests_properties(e2e.bench_packs_json PROPERTIES
   PASS_REGULAR_EXPRESSION "\"pack\":\"human\".*\"pack\":\"robot\".*\"pack\":\"fish\".*\"heap_bytes\":[1-9]")
+
+# `rhp render` as a user runs it headless: under xvfb-run, one X server at a
+# time (the lock the render tests share), and with no display at all.
+find_program(RHP_XVFB_RUN xvfb-run REQUIRED DOC "xvfb + xauth (tools/setup installs them)")
+find_program(RHP_FLOCK flock REQUIRED)
+set(rhp_under_x ${CMAKE_COMMAND} -E env
+    "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/game/render/lsan.supp:print_suppressions=0"
+    ${RHP_FLOCK} /tmp/rhp-render-xvfb.lock ${RHP_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:rhp>)
+add_test(NAME e2e.render_classroom_screenshot
+         COMMAND ${rhp_under_x} render --scene classroom --avatars human,robot,fish --action hands_up
+                 --screen-text "Please play the role of A, Mr. Blue" --screenshot ${CMAKE_CURRENT_BINARY_DIR}/classroom.png)
+set_tests_properties(e2e.render_classroom_screenshot PROPERTIES
+  PASS_REGULAR_EXPRESSION "classroom, 3 avatars, 1280x720 on llvmpipe.*classroom.png")
+add_test(NAME e2e.render_stage_forty_classroom COMMAND ${rhp_under_x} render --scene classroom --count 40
+         --avatars human,robot,fish --view participant:1 --size 640x360 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/forty.png)
+set_tests_properties(e2e.render_stage_forty_classroom PROPERTIES PASS_REGULAR_EXPRESSION "classroom, 40 avatars")
+add_test(NAME e2e.render_missing_pack_falls_back COMMAND ${rhp_under_x} render --avatars human,dragon --size 320x180
+         --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fallback.png)
+set_tests_properties(e2e.render_missing_pack_falls_back PROPERTIES
+  PASS_REGULAR_EXPRESSION "P2: this site has no pack \"dragon\": showing \"human\".*stage, 2 avatars")
+add_test(NAME e2e.render_no_display
+         COMMAND ${CMAKE_COMMAND} -E env DISPLAY=:999 $<TARGET_FILE:rhp> render --screenshot ${CMAKE_CURRENT_BINARY_DIR}/none.png)
+set_tests_properties(e2e.render_no_display PROPERTIES
+  PASS_REGULAR_EXPRESSION "render: cannot create an OpenGL 3.3 context: .*")
+add_test(NAME e2e.bench_render_json COMMAND ${rhp_under_x} bench render --scene stage --count 4 --size 320x180
+         --min-time 0.2 --json)
+set_tests_properties(e2e.bench_render_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "^\\{\"benchmark\":\"render\",\"scene\":\"stage\",\"avatars\":4,\"width\":320,\"height\":180,\"frames\":[0-9]+,\"fps\":[0-9.]+")

@@ -1,0 +1,251 @@
+// `rhp render`: draws a scene with the site's avatar packs, acting one action,
+// to a PNG (offscreen) or in a window; `rhp bench render` times frames.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "game/app/commands.h"
+#include "game/app/render_scene.h"
+#include "game/render/context.h"
+#include "game/render/image.h"
+#include "tools/bench/bench_support.h"
+
+namespace rhp::app {
+
+namespace {
+
+void print_render_usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: rhp render [--scene stage|classroom] [--avatars human,robot,fish] [--count N]\n"
+               "                  [--action neutral|pointing|hands_up|head_turn|...] [--ticks T]\n"
+               "                  [--view overview|participant:N] [--size WxH] [--show-as PACK]\n"
+               "                  [--screen-text TEXT] [--screenshot FILE.png | --window]\n"
+               "  Draws the scene: packs are cycled over N avatars (default one each), placed by\n"
+               "  the scene's layout, each T ticks into the action (pointing and head turns aim at\n"
+               "  the next participant). --show-as shows everyone as one pack, as a site may.\n"
+               "  Needs an X display; headless, run it under xvfb-run -a.\n"
+               "usage: rhp bench render [same scene options] [--min-time SECONDS] [--json]\n"
+               "  Frames per second (draw + glFinish) at the given size, offscreen.\n");
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= s.size(); ++i) {
+    if (i == s.size() || s[i] == sep) {
+      if (i > start) out.push_back(s.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  return out;
+}
+
+struct RenderArgs {
+  SceneSpec spec;
+  std::string view = "overview";
+  int width = 1280;
+  int height = 720;
+  std::string screenshot;
+  bool window = false;
+  bool json = false;
+  double min_time_s = 2.0;
+};
+
+// Returns false on a usage error (message printed).
+bool parse_render_args(const std::vector<std::string>& args, std::size_t first, RenderArgs& out) {
+  for (std::size_t i = first; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const bool has = i + 1 < args.size();
+    auto value = [&]() -> const std::string& { return args[++i]; };
+    if (a == "--scene" && has) {
+      const std::string& v = value();
+      if (v == "stage") out.spec.scene = game::render::SceneKind::stage;
+      else if (v == "classroom") out.spec.scene = game::render::SceneKind::classroom;
+      else return std::fprintf(stderr, "rhp render: --scene is stage or classroom, not '%s'\n", v.c_str()), false;
+    } else if (a == "--avatars" && has) {
+      out.spec.packs = split(value(), ',');
+    } else if (a == "--count" && has) {
+      const long n = std::strtol(value().c_str(), nullptr, 10);
+      if (n < 1 || n > 64) return std::fprintf(stderr, "rhp render: --count is 1 to 64\n"), false;
+      out.spec.count = static_cast<std::size_t>(n);
+    } else if ((a == "--action" || a == "--pose") && has) {
+      out.spec.action = value();
+    } else if (a == "--ticks" && has) {
+      out.spec.ticks = std::strtod(value().c_str(), nullptr);
+      if (!(out.spec.ticks >= 0.0)) return std::fprintf(stderr, "rhp render: --ticks wants T >= 0\n"), false;
+    } else if (a == "--view" && has) {
+      out.view = value();
+    } else if (a == "--size" && has) {
+      const auto wh = split(value(), 'x');
+      if (wh.size() != 2) return std::fprintf(stderr, "rhp render: --size is WxH\n"), false;
+      out.width = std::atoi(wh[0].c_str());
+      out.height = std::atoi(wh[1].c_str());
+      if (out.width < 16 || out.height < 16 || out.width > 8192 || out.height > 8192)
+        return std::fprintf(stderr, "rhp render: --size must be 16..8192 each way\n"), false;
+    } else if (a == "--show-as" && has) {
+      out.spec.site_override = value();
+    } else if (a == "--screen-text" && has) {
+      out.spec.screen_text = value();
+    } else if (a == "--screenshot" && has) {
+      out.screenshot = value();
+    } else if (a == "--window") {
+      out.window = true;
+    } else if (a == "--json") {
+      out.json = true;
+    } else if (a == "--min-time" && has) {
+      out.min_time_s = std::strtod(value().c_str(), nullptr);
+      if (!(out.min_time_s > 0.0)) return std::fprintf(stderr, "rhp render: --min-time wants seconds > 0\n"), false;
+    } else {
+      std::fprintf(stderr, "rhp render: unknown option '%s'\n\n", a.c_str());
+      print_render_usage(stderr);
+      return false;
+    }
+  }
+  return true;
+}
+
+Expected<game::render::Camera> camera_for(const RenderArgs& r, const RenderScene& scene) {
+  if (r.view == "overview") return game::render::overview(r.spec.scene, scene.size());
+  if (r.view.rfind("participant:", 0) == 0) {
+    const long k = std::strtol(r.view.c_str() + 12, nullptr, 10);
+    if (k < 1 || static_cast<std::size_t>(k) > scene.size())
+      return fail("rhp render: --view participant:N wants N from 1 to " + std::to_string(scene.size()));
+    return game::render::participant_view(scene.placements()[static_cast<std::size_t>(k - 1)]);
+  }
+  return fail("rhp render: --view is overview or participant:N, not '" + r.view + "'");
+}
+
+// Everything a drawn frame needs, in destruction order (GL objects before the context).
+struct Session {
+  game::render::Context context;
+  SiteModels models;
+  game::present::PackLibrary library;
+  std::unique_ptr<game::render::Renderer> renderer;
+  std::unique_ptr<RenderScene> scene;
+  game::render::Camera camera;
+
+  ~Session() {
+    scene.reset();
+    renderer.reset();
+  }
+};
+
+Expected<std::unique_ptr<Session>> open_session(const RenderArgs& r, bool visible) {
+  game::render::ContextOptions options;
+  options.width = r.width;
+  options.height = r.height;
+  options.visible = visible;
+  auto context = game::render::Context::create(options);
+  if (!context.ok()) return context.error();
+  auto models = load_site_models();
+  if (!models.ok()) return models.error();
+  auto library = load_pack_library(models.value());
+  if (!library.ok()) return library.error();
+  std::unique_ptr<Session> s(new Session{std::move(context).value(), std::move(models).value(),
+                                         std::move(library).value(), nullptr, nullptr, {}});
+  for (const auto& refused : s->library.refused()) std::fprintf(stderr, "rhp render: pack refused: %s\n", refused.c_str());
+  auto renderer = game::render::Renderer::create();
+  if (!renderer.ok()) return renderer.error();
+  s->renderer = std::make_unique<game::render::Renderer>(std::move(renderer).value());
+  auto scene = RenderScene::create(r.spec, s->models, s->library);
+  if (!scene.ok()) return scene.error();
+  s->scene = std::move(scene).value();
+  for (const auto& note : s->scene->notes()) std::fprintf(stderr, "rhp render: %s\n", note.c_str());
+  auto camera = camera_for(r, *s->scene);
+  if (!camera.ok()) return camera.error();
+  s->camera = camera.value();
+  return s;
+}
+
+}  // namespace
+
+int run_render(const std::vector<std::string>& args) {
+  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
+    print_render_usage(stdout);
+    return 0;
+  }
+  RenderArgs r;
+  if (!parse_render_args(args, 0, r)) return 2;
+  if (r.screenshot.empty() && !r.window) {
+    std::fprintf(stderr, "rhp render: say where the frame goes: --screenshot FILE.png or --window\n");
+    return 2;
+  }
+  auto session = open_session(r, r.window);
+  if (!session.ok()) {
+    std::fprintf(stderr, "%s\n", session.error().message.c_str());
+    return 1;
+  }
+  Session& s = *session.value();
+  if (r.window) {
+    double tick = 0.0;
+    while (!s.context.should_close()) {
+      s.scene->update(r.spec.ticks + tick);
+      if (auto st = s.renderer->draw(s.context, s.scene->frame(s.camera)); !st.ok())
+        std::fprintf(stderr, "rhp render: %s\n", st.error().message.c_str());
+      s.context.present();
+      tick += 0.5;
+    }
+    return 0;
+  }
+  if (auto st = s.renderer->draw(s.context, s.scene->frame(s.camera)); !st.ok()) {
+    std::fprintf(stderr, "rhp render: %s\n", st.error().message.c_str());
+    return 1;
+  }
+  const game::render::Image image = s.context.read_pixels();
+  if (auto st = game::render::write_png(image, r.screenshot); !st.ok()) {
+    std::fprintf(stderr, "rhp render: %s\n", st.error().message.c_str());
+    return 1;
+  }
+  std::printf("rhp render: %s, %zu avatars, %dx%d on %s -> %s\n",
+              r.spec.scene == game::render::SceneKind::classroom ? "classroom" : "stage", s.scene->size(), r.width,
+              r.height, s.context.gl_renderer().c_str(), r.screenshot.c_str());
+  return 0;
+}
+
+int run_render_bench(const std::vector<std::string>& args) {
+  RenderArgs r;
+  r.spec.ticks = 0.0;
+  if (!parse_render_args(args, 1, r)) return 2;
+  auto session = open_session(r, false);
+  if (!session.ok()) {
+    std::fprintf(stderr, "%s\n", session.error().message.c_str());
+    return 1;
+  }
+  Session& s = *session.value();
+  std::int64_t frames = 0;
+  std::string error;
+  double tick = r.spec.ticks;
+  const double seconds = bench::run_one_benchmark("render/frame", r.min_time_s, [&](benchmark::State& state) {
+    for (auto _ : state) {
+      // Avatars keep moving (new palettes every frame), as in a game.
+      s.scene->update(tick);
+      tick += 1.0;
+      if (auto st = s.renderer->draw(s.context, s.scene->frame(s.camera)); !st.ok()) error = st.error().message;
+      game::render::finish();
+    }
+    frames = static_cast<std::int64_t>(state.iterations());
+  });
+  if (!error.empty()) {
+    std::fprintf(stderr, "rhp bench render: %s\n", error.c_str());
+    return 1;
+  }
+  if (frames <= 0 || seconds <= 0.0) {
+    std::fprintf(stderr, "rhp bench render: the benchmark did not run\n");
+    return 1;
+  }
+  const double fps = static_cast<double>(frames) / seconds;
+  const char* scene = r.spec.scene == game::render::SceneKind::classroom ? "classroom" : "stage";
+  if (r.json)
+    std::printf("{\"benchmark\":\"render\",\"scene\":\"%s\",\"avatars\":%zu,\"width\":%d,\"height\":%d,"
+                "\"frames\":%lld,\"fps\":%.2f,\"ms_per_frame\":%.3f,\"renderer\":\"%s\"}\n",
+                scene, s.scene->size(), r.width, r.height, static_cast<long long>(frames), fps, 1000.0 / fps,
+                s.context.gl_renderer().c_str());
+  else
+    std::printf("render: %s, %zu avatars, %dx%d on %s: %.1f frames per second (%.2f ms per frame, %lld frames)\n",
+                scene, s.scene->size(), r.width, r.height, s.context.gl_renderer().c_str(), fps, 1000.0 / fps,
+                static_cast<long long>(frames));
+  return 0;
+}
+
+}  // namespace rhp::app
