@@ -46,6 +46,13 @@ glm::quat arc(glm::vec3 from, glm::vec3 to) { return glm::rotation(glm::normaliz
 
 constexpr float kMinBoneLength = 1e-5f;
 
+// translate(t) · rotate(q) · scale(s), written out (no matrix products).
+glm::mat4 trs(glm::vec3 t, glm::quat q, glm::vec3 s) {
+  const glm::mat3 r = glm::mat3_cast(q);
+  return glm::mat4(glm::vec4(r[0] * s.x, 0.0f), glm::vec4(r[1] * s.y, 0.0f), glm::vec4(r[2] * s.z, 0.0f),
+                   glm::vec4(t, 1.0f));
+}
+
 }  // namespace
 
 Expected<Retargeter> Retargeter::create(const Figure& figure, const HumanoidMap& map, RetargetOptions options) {
@@ -150,8 +157,7 @@ void Retargeter::apply(const body::Pose& pose, std::span<glm::mat4> joint_models
       }
     }
     world_rotation_[j] = glm::normalize(parent_rotation * local_rotation);
-    glm::mat4 local = glm::translate(glm::mat4(1.0f), local_translation) * glm::mat4_cast(local_rotation);
-    joint_models[j] = parent_model * glm::scale(local, plan.scale);
+    joint_models[j] = parent_model * trs(local_translation, local_rotation, plan.scale);
   }
 }
 
