@@ -1,5 +1,6 @@
-// rhp::figure (private) — includes tinygltf with the one configuration every
-// translation unit of this module must agree on.
+// rhp::figure (internal; also used by tools/packgen, which writes GLB with the
+// same compiled tinygltf) — includes tinygltf with the one configuration every
+// translation unit that includes it must agree on.
 #pragma once
 
 #define TINYGLTF_NO_STB_IMAGE
