@@ -15,7 +15,7 @@
 namespace rhp::symbol {
 
 using ParticipantId = std::uint8_t;
-inline constexpr int kMaxParticipants = 16;
+inline constexpr int kMaxParticipants = 64;  // a 40-student classroom fits
 
 enum class Label : std::uint8_t {
   pointing,

@@ -175,12 +175,12 @@ TEST(SymbolCodec, DecodeRefusesBadBytesWithTheReason) {
       {"reserved bit",
        {0x01, 0x01, 0x81},
        "symbol message: symbol 0: reserved header bit 7 is set at byte 3"},
-      {"participant 16",
-       {0x01, 0x01, 0x20, 0x10},
-       "symbol message: symbol 0: pointing: participant 16 is out of range 0..15 at byte 4"},
+      {"participant 64",
+       {0x01, 0x01, 0x20, 0x40},
+       "symbol message: symbol 0: pointing: participant 64 is out of range 0..63 at byte 4"},
       {"head_turn participant 255",
        {0x01, 0x01, 0x23, 0xff},
-       "symbol message: symbol 0: head_turn: participant 255 is out of range 0..15 at byte 4"},
+       "symbol message: symbol 0: head_turn: participant 255 is out of range 0..63 at byte 4"},
       {"side 2",
        {0x01, 0x01, 0x02, 0x02},
        "symbol message: symbol 0: raise_hand: side 2 is not 0 (left) or 1 (right) at byte 4"},
@@ -227,20 +227,20 @@ TEST(SymbolCodec, DecodeRefusesBadBytesWithTheReason) {
 }
 
 TEST(SymbolCodec, RefusedMessageNamesTheReadersData) {
-  const Bytes bytes = {0x01, 0x01, 0x20, 0x20};
+  const Bytes bytes = {0x01, 0x01, 0x20, 0x50};
   rhp::BinaryReader r(bytes, "turn 41 command 2");
   SymbolList out;
   const rhp::Status st = rhp::symbol::decode_symbols(r, out);
   ASSERT_FALSE(st.ok());
-  EXPECT_THAT(st.error().message, HasSubstr("turn 41 command 2: symbol 0: pointing: participant 32"));
+  EXPECT_THAT(st.error().message, HasSubstr("turn 41 command 2: symbol 0: pointing: participant 80"));
   EXPECT_FALSE(r.ok());
 }
 
 TEST(SymbolCodecDeathTest, EncodingAnInvalidSymbolAsserts) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
-  const Symbol bad = Symbol::pointing_at(16);
+  const Symbol bad = Symbol::pointing_at(64);
   EXPECT_DEATH(encode(std::span(&bad, 1)),
-               "RHP_ASSERT.*encode_symbols: invalid symbol .*pointing: participant 16 is out of range");
+               "RHP_ASSERT.*encode_symbols: invalid symbol .*pointing: participant 64 is out of range");
   const Symbol zero = Symbol::pointing_toward(0, 0, 0);
   EXPECT_DEATH((void)rhp::symbol::encoded_size(zero), "direction is all zero");
 }
