@@ -97,7 +97,7 @@ std::string to_string(const Symbol& s);
 
 // Whether `s` obeys the table above: a known label, edge and form, a form the
 // label takes, every used parameter in range, every unused parameter 0. The
-// message names the first problem ("pointing: participant 16 is out of range
+// message names the first problem ("pointing: participant 64 is out of range
 // 0..63"). Encoders require valid symbols; decoders refuse invalid ones.
 Status validate(const Symbol& s);
 
