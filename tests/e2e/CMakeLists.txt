@@ -43,7 +43,7 @@ find_program(RHP_XVFB_RUN xvfb-run REQUIRED DOC "xvfb + xauth (tools/setup insta
 find_program(RHP_FLOCK flock REQUIRED)
 set(rhp_under_x ${CMAKE_COMMAND} -E env
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/game/render/lsan.supp:print_suppressions=0"
-    ${RHP_FLOCK} /tmp/rhp-render-xvfb.lock ${RHP_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:rhp>)
+    ${RHP_FLOCK} /tmp/rhp-render-xvfb.lock ${RHP_XVFB_RUN} -a -s "-screen 0 1280x720x24 -noreset" $<TARGET_FILE:rhp>)
 add_test(NAME e2e.render_classroom_screenshot
          COMMAND ${rhp_under_x} render --scene classroom --avatars human,robot,fish --action hands_up
                  --screen-text "Please play the role of A, Mr. Blue" --screenshot ${CMAKE_CURRENT_BINARY_DIR}/classroom.png)
