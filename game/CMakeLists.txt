@@ -1,4 +1,4 @@
-foreach(part render present)
+foreach(part sim bots render present)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
