@@ -11,95 +11,17 @@
 #include "tools/bench/runtime_bench.h"
 
 namespace rhp::app {
-namespace {
 
-int usage() {
-  std::fprintf(
-      stderr,
-      "usage: rhp bench runtime [--avatars N] [--json] [--min-time SECONDS] [--l2m incremental|full]\n"
-      "          [--load typical|busy]\n"
-      "          [--behavior FILE] [--motion FILE]\n"
-      "  Cost of one avatar-frame (planner tick + motion generation + buffer/fusion +\n"
-      "  local-to-model, 55-bone humanoid) and heap allocations per steady frame.\n"
-      "usage: rhp bench palette [--avatars N] [--packs human,robot,fish] [--json] [--min-time SECONDS]\n"
-      "  CPU time per frame to retarget every avatar's pose onto its pack's skeleton\n"
-      "  and compute its skinning palette.\n"
-      "usage: rhp bench packs [--json]\n"
-      "  Load time (median of 9) and heap held by each bundled avatar pack.\n"
-      "usage: rhp bench render [--scene stage|classroom] [--count N] [--size WxH] [--json] ...\n"
-      "  Frames per second offscreen (see rhp render --help for the scene options).\n");
-  return 2;
-}
-
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = s.find(',', start);
-    const std::size_t end = comma == std::string::npos ? s.size() : comma;
-    if (end > start) out.push_back(s.substr(start, end - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-bool parse_int(const std::string& s, int& out) {
-  char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (end == s.c_str() || *end != '\0' || v < 1 || v > 1000000) return false;
-  out = static_cast<int>(v);
-  return true;
-}
-
-int run_palette_bench(const std::vector<std::string>& args);
-int run_packs_bench(const std::vector<std::string>& args);
-
-}  // namespace
-
-int run_bench(const std::vector<std::string>& args) {
-  if (!args.empty() && args[0] == "palette") return run_palette_bench(args);
-  if (!args.empty() && args[0] == "packs") return run_packs_bench(args);
-  if (!args.empty() && args[0] == "render") return run_render_bench(args);
-  if (args.empty() || args[0] != "runtime") return usage();
+int run_runtime_bench(const RuntimeBenchOptions& o) {
   bench::RuntimeBenchConfig config;
-  config.behavior_path = asset_dir() + "/behavior/default.json";
-  config.motion_path = asset_dir() + "/motion/humanoid.json";
+  config.avatars = o.avatars;
+  config.min_time_s = o.min_time_s;
+  config.incremental_local_to_model = o.l2m == "incremental";
+  config.busy = o.load == "busy";
+  config.behavior_path = o.behavior_path.empty() ? asset_dir() + "/behavior/default.json" : o.behavior_path;
+  config.motion_path = o.motion_path.empty() ? asset_dir() + "/motion/humanoid.json" : o.motion_path;
   config.allocation_count = allocation_count;
-  bool json = false;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--avatars" && has_value) {
-      if (!parse_int(args[++i], config.avatars)) {
-        std::fprintf(stderr, "rhp bench: --avatars wants a count from 1 to 1000000, got '%s'\n",
-                     args[i].c_str());
-        return 2;
-      }
-    } else if (a == "--min-time" && has_value) {
-      config.min_time_s = std::strtod(args[++i].c_str(), nullptr);
-      if (!(config.min_time_s > 0.0)) {
-        std::fprintf(stderr, "rhp bench: --min-time wants seconds > 0\n");
-        return 2;
-      }
-    } else if (a == "--l2m" && has_value) {
-      const std::string& mode = args[++i];
-      if (mode != "incremental" && mode != "full") return usage();
-      config.incremental_local_to_model = mode == "incremental";
-    } else if (a == "--load" && has_value) {
-      const std::string& load = args[++i];
-      if (load != "typical" && load != "busy") return usage();
-      config.busy = load == "busy";
-    } else if (a == "--behavior" && has_value) {
-      config.behavior_path = args[++i];
-    } else if (a == "--motion" && has_value) {
-      config.motion_path = args[++i];
-    } else {
-      return usage();
-    }
-  }
+  const bool json = o.json;
   bench::RuntimeBenchResult r;
   std::string error;
   if (!bench::run_runtime_bench(config, r, error)) {
@@ -130,29 +52,13 @@ int run_bench(const std::vector<std::string>& args) {
   return 0;
 }
 
-namespace {
-
-int run_palette_bench(const std::vector<std::string>& args) {
+int run_palette_bench(const PaletteBenchOptions& o) {
   bench::PaletteBenchConfig config;
   config.allocation_count = allocation_count;
-  std::vector<std::string> names = {"human", "robot", "fish"};
-  bool json = false;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--avatars" && has_value) {
-      if (!parse_int(args[++i], config.avatars)) return usage();
-    } else if (a == "--packs" && has_value) {
-      names = split_commas(args[++i]);
-    } else if (a == "--min-time" && has_value) {
-      config.min_time_s = std::strtod(args[++i].c_str(), nullptr);
-      if (!(config.min_time_s > 0.0)) return usage();
-    } else {
-      return usage();
-    }
-  }
+  config.avatars = o.avatars;
+  config.min_time_s = o.min_time_s;
+  const std::vector<std::string>& names = o.packs;
+  const bool json = o.json;
   auto models = load_site_models();
   if (!models.ok()) {
     std::fprintf(stderr, "rhp bench: %s\n", models.error().message.c_str());
@@ -192,14 +98,8 @@ int run_palette_bench(const std::vector<std::string>& args) {
   return 0;
 }
 
-int run_packs_bench(const std::vector<std::string>& args) {
-  bool json = false;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--json")
-      json = true;
-    else
-      return usage();
-  }
+int run_packs_bench(const PacksBenchOptions& o) {
+  const bool json = o.json;
   auto models = load_site_models();
   if (!models.ok()) {
     std::fprintf(stderr, "rhp bench: %s\n", models.error().message.c_str());
@@ -227,7 +127,5 @@ int run_packs_bench(const std::vector<std::string>& args) {
   }
   return 0;
 }
-
-}  // namespace
 
 }  // namespace rhp::app

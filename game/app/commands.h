@@ -1,19 +1,91 @@
-// game::app — the subcommands of `rhp`. Each returns the process exit code:
-// 0 success, 1 a run-time failure (message printed), 2 a usage error.
+// game::app — the subcommands of `rhp`, each behind a plain options struct
+// that cli.cpp fills from the command line (CLI11). Each run_* returns the
+// process exit code: 0 success, 1 a run-time failure (message printed), 2 a
+// usage error.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace rhp::app {
 
-int run_demo(const std::vector<std::string>& args);
-int run_bench(const std::vector<std::string>& args);
-int run_pack(const std::vector<std::string>& args);
-int run_render(const std::vector<std::string>& args);
-int run_render_bench(const std::vector<std::string>& args);
-
 // Where the default assets are: $RHP_ASSETS, else the source tree's assets/.
 std::string asset_dir();
+
+// Parses argv and runs the chosen subcommand.
+int run_cli(int argc, char** argv);
+
+struct DemoOptions {
+  int avatars = 3;
+  int seconds = 20;
+  std::uint64_t seed = 1;
+  std::string behavior_path;  // empty: the asset folder's default
+  std::string motion_path;
+};
+int run_demo(const DemoOptions& o);
+
+struct RuntimeBenchOptions {
+  int avatars = 1000;
+  bool json = false;
+  double min_time_s = 2.0;
+  std::string l2m = "incremental";  // or "full"
+  std::string load = "typical";     // or "busy"
+  std::string behavior_path;
+  std::string motion_path;
+};
+int run_runtime_bench(const RuntimeBenchOptions& o);
+
+struct PaletteBenchOptions {
+  int avatars = 40;
+  std::vector<std::string> packs = {"human", "robot", "fish"};
+  bool json = false;
+  double min_time_s = 1.0;
+};
+int run_palette_bench(const PaletteBenchOptions& o);
+
+struct PacksBenchOptions {
+  bool json = false;
+};
+int run_packs_bench(const PacksBenchOptions& o);
+
+struct PackCheckOptions {
+  std::string path;
+};
+int run_pack_check(const PackCheckOptions& o);
+
+struct RenderOptions {
+  std::string scene = "stage";  // or "classroom"
+  std::vector<std::string> packs = {"human", "robot", "fish"};
+  int count = 0;  // 0: one per pack named
+  std::string action;
+  double ticks = 30.0;
+  std::string view = "overview";  // or participant:N
+  std::string size = "1280x720";
+  std::string show_as;
+  std::string screen_text;
+  std::string screenshot;
+  bool window = false;
+  // bench render only
+  bool json = false;
+  double min_time_s = 2.0;
+};
+int run_render(const RenderOptions& o);
+int run_render_bench(const RenderOptions& o);
+
+struct PlayOptions {
+  bool headless = false;
+  std::string scenario = "pointing";  // or lesson:<name>
+  int players = 4;                    // seats in the game
+  int bots = -1;                      // how many of them are bots; -1: all but the user's (all when headless)
+  std::uint64_t seed = 1;
+  int bot_error_per_mille = 100;
+  int bot_reaction_ticks = 24;
+  int max_seconds = 600;
+  std::vector<std::string> packs = {"human", "robot", "fish"};
+  std::string show_as;
+  bool checksums = false;  // print the sim checksum every second
+};
+int run_play(const PlayOptions& o);
 
 }  // namespace rhp::app

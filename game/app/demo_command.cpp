@@ -104,38 +104,14 @@ float pointing_error_deg(const DemoAvatar& a, const glm::vec3& target) {
   return glm::degrees(std::acos(std::fmax(-1.0f, std::fmin(1.0f, c))));
 }
 
-int usage() {
-  std::fprintf(
-      stderr,
-      "usage: rhp demo [--avatars N (2..8)] [--seconds S] [--seed N] [--behavior FILE] [--motion FILE]\n");
-  return 2;
-}
-
 }  // namespace
 
-int run_demo(const std::vector<std::string>& args) {
-  int avatars = 3;
-  int seconds = 20;
-  unsigned long seed = 1;
-  std::string behavior_path = asset_dir() + "/behavior/default.json";
-  std::string motion_path = asset_dir() + "/motion/humanoid.json";
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const bool has_value = i + 1 < args.size();
-    if (args[i] == "--avatars" && has_value) {
-      avatars = std::atoi(args[++i].c_str());
-    } else if (args[i] == "--seconds" && has_value) {
-      seconds = std::atoi(args[++i].c_str());
-    } else if (args[i] == "--seed" && has_value) {
-      seed = std::strtoul(args[++i].c_str(), nullptr, 10);
-    } else if (args[i] == "--behavior" && has_value) {
-      behavior_path = args[++i];
-    } else if (args[i] == "--motion" && has_value) {
-      motion_path = args[++i];
-    } else {
-      return usage();
-    }
-  }
-  if (avatars < 2 || avatars > 8 || seconds < 1 || seconds > 3600) return usage();
+int run_demo(const DemoOptions& o) {
+  const int avatars = o.avatars;
+  const int seconds = o.seconds;
+  const unsigned long seed = static_cast<unsigned long>(o.seed);
+  const std::string behavior_path = o.behavior_path.empty() ? asset_dir() + "/behavior/default.json" : o.behavior_path;
+  const std::string motion_path = o.motion_path.empty() ? asset_dir() + "/motion/humanoid.json" : o.motion_path;
 
   auto behavior = behavior::load_behavior_model(behavior_path);
   if (!behavior) {

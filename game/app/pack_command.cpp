@@ -11,28 +11,8 @@
 
 namespace rhp::app {
 
-namespace {
-
-void print_pack_usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: rhp pack check PATH\n"
-               "  PATH  an avatar pack folder (with avatar.json), or a .glb/.vrm/.gltf file\n"
-               "Prints every problem (file: place: what) and which humanoid bones were mapped.\n"
-               "Exit status: 0 the pack loads, 1 it would be refused, 2 usage error.\n");
-}
-
-}  // namespace
-
-int run_pack(const std::vector<std::string>& args) {
-  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
-    print_pack_usage(stdout);
-    return 0;
-  }
-  if (args.size() != 2 || args[0] != "check") {
-    print_pack_usage(stderr);
-    return 2;
-  }
-  const std::string& path = args[1];
+int run_pack_check(const PackCheckOptions& o) {
+  const std::string& path = o.path;
   namespace fs = std::filesystem;
   std::error_code ec;
   game::present::PackReport report;

@@ -15,20 +15,6 @@ namespace rhp::app {
 
 namespace {
 
-void print_render_usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: rhp render [--scene stage|classroom] [--avatars human,robot,fish] [--count N]\n"
-               "                  [--action neutral|pointing|hands_up|head_turn|...] [--ticks T]\n"
-               "                  [--view overview|participant:N] [--size WxH] [--show-as PACK]\n"
-               "                  [--screen-text TEXT] [--screenshot FILE.png | --window]\n"
-               "  Draws the scene: packs are cycled over N avatars (default one each), placed by\n"
-               "  the scene's layout, each T ticks into the action (pointing and head turns aim at\n"
-               "  the next participant). --show-as shows everyone as one pack, as a site may.\n"
-               "  Needs an X display; headless, run it under xvfb-run -a.\n"
-               "usage: rhp bench render [same scene options] [--min-time SECONDS] [--json]\n"
-               "  Frames per second (draw + glFinish) at the given size, offscreen.\n");
-}
-
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::size_t start = 0;
@@ -52,55 +38,28 @@ struct RenderArgs {
   double min_time_s = 2.0;
 };
 
-// Returns false on a usage error (message printed).
-bool parse_render_args(const std::vector<std::string>& args, std::size_t first, RenderArgs& out) {
-  for (std::size_t i = first; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool has = i + 1 < args.size();
-    auto value = [&]() -> const std::string& { return args[++i]; };
-    if (a == "--scene" && has) {
-      const std::string& v = value();
-      if (v == "stage") out.spec.scene = game::render::SceneKind::stage;
-      else if (v == "classroom") out.spec.scene = game::render::SceneKind::classroom;
-      else return std::fprintf(stderr, "rhp render: --scene is stage or classroom, not '%s'\n", v.c_str()), false;
-    } else if (a == "--avatars" && has) {
-      out.spec.packs = split(value(), ',');
-    } else if (a == "--count" && has) {
-      const long n = std::strtol(value().c_str(), nullptr, 10);
-      if (n < 1 || n > 64) return std::fprintf(stderr, "rhp render: --count is 1 to 64\n"), false;
-      out.spec.count = static_cast<std::size_t>(n);
-    } else if ((a == "--action" || a == "--pose") && has) {
-      out.spec.action = value();
-    } else if (a == "--ticks" && has) {
-      out.spec.ticks = std::strtod(value().c_str(), nullptr);
-      if (!(out.spec.ticks >= 0.0)) return std::fprintf(stderr, "rhp render: --ticks wants T >= 0\n"), false;
-    } else if (a == "--view" && has) {
-      out.view = value();
-    } else if (a == "--size" && has) {
-      const auto wh = split(value(), 'x');
-      if (wh.size() != 2) return std::fprintf(stderr, "rhp render: --size is WxH\n"), false;
-      out.width = std::atoi(wh[0].c_str());
-      out.height = std::atoi(wh[1].c_str());
-      if (out.width < 16 || out.height < 16 || out.width > 8192 || out.height > 8192)
-        return std::fprintf(stderr, "rhp render: --size must be 16..8192 each way\n"), false;
-    } else if (a == "--show-as" && has) {
-      out.spec.site_override = value();
-    } else if (a == "--screen-text" && has) {
-      out.spec.screen_text = value();
-    } else if (a == "--screenshot" && has) {
-      out.screenshot = value();
-    } else if (a == "--window") {
-      out.window = true;
-    } else if (a == "--json") {
-      out.json = true;
-    } else if (a == "--min-time" && has) {
-      out.min_time_s = std::strtod(value().c_str(), nullptr);
-      if (!(out.min_time_s > 0.0)) return std::fprintf(stderr, "rhp render: --min-time wants seconds > 0\n"), false;
-    } else {
-      std::fprintf(stderr, "rhp render: unknown option '%s'\n\n", a.c_str());
-      print_render_usage(stderr);
-      return false;
-    }
+// The command line's options as a scene; false on a bad value (message printed).
+bool to_render_args(const RenderOptions& o, RenderArgs& out) {
+  out.spec.scene = o.scene == "classroom" ? game::render::SceneKind::classroom : game::render::SceneKind::stage;
+  out.spec.packs = o.packs;
+  out.spec.count = static_cast<std::size_t>(o.count);
+  out.spec.action = o.action;
+  out.spec.ticks = o.ticks;
+  out.spec.site_override = o.show_as;
+  out.spec.screen_text = o.screen_text;
+  out.view = o.view;
+  out.screenshot = o.screenshot;
+  out.window = o.window;
+  out.json = o.json;
+  out.min_time_s = o.min_time_s;
+  const auto wh = split(o.size, 'x');
+  if (wh.size() == 2) {
+    out.width = std::atoi(wh[0].c_str());
+    out.height = std::atoi(wh[1].c_str());
+  }
+  if (wh.size() != 2 || out.width < 16 || out.height < 16 || out.width > 8192 || out.height > 8192) {
+    std::fprintf(stderr, "rhp render: --size is WxH with each 16..8192, not '%s'\n", o.size.c_str());
+    return false;
   }
   return true;
 }
@@ -160,13 +119,9 @@ Expected<std::unique_ptr<Session>> open_session(const RenderArgs& r, bool visibl
 
 }  // namespace
 
-int run_render(const std::vector<std::string>& args) {
-  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
-    print_render_usage(stdout);
-    return 0;
-  }
+int run_render(const RenderOptions& o) {
   RenderArgs r;
-  if (!parse_render_args(args, 0, r)) return 2;
+  if (!to_render_args(o, r)) return 2;
   if (r.screenshot.empty() && !r.window) {
     std::fprintf(stderr, "rhp render: say where the frame goes: --screenshot FILE.png or --window\n");
     return 2;
@@ -203,10 +158,9 @@ int run_render(const std::vector<std::string>& args) {
   return 0;
 }
 
-int run_render_bench(const std::vector<std::string>& args) {
+int run_render_bench(const RenderOptions& o) {
   RenderArgs r;
-  r.spec.ticks = 0.0;
-  if (!parse_render_args(args, 1, r)) return 2;
+  if (!to_render_args(o, r)) return 2;
   auto session = open_session(r, false);
   if (!session.ok()) {
     std::fprintf(stderr, "%s\n", session.error().message.c_str());

@@ -64,3 +64,23 @@ add_test(NAME e2e.bench_render_json COMMAND ${rhp_under_x} bench render --scene 
          --min-time 0.2 --json)
 set_tests_properties(e2e.bench_render_json PROPERTIES
   PASS_REGULAR_EXPRESSION "^\\{\"benchmark\":\"render\",\"scene\":\"stage\",\"avatars\":4,\"width\":320,\"height\":180,\"frames\":[0-9]+,\"fps\":[0-9.]+")
+
+# `rhp play` headless: a whole game with bots to its result; the same seed gives
+# the same transcript (compared in two processes by the script).
+add_test(NAME e2e.play_pointing_headless COMMAND rhp play --headless --scenario pointing --players 4 --seed 7)
+set_tests_properties(e2e.play_pointing_headless PROPERTIES
+  PASS_REGULAR_EXPRESSION "tick +0  prompt .*says \"A\".*points at.*\nresult: .*P1: -?[0-9]+; P2: -?[0-9]+; P3: -?[0-9]+; P4: -?[0-9]+\nticks: [0-9]+, checksum: [0-9a-f]+"
+  FAIL_REGULAR_EXPRESSION "script_error")
+add_test(NAME e2e.play_same_seed_same_transcript
+         COMMAND sh -c "a=$($<TARGET_FILE:rhp> play --headless --players 5 --seed 3 --checksums | cksum) && b=$($<TARGET_FILE:rhp> play --headless --players 5 --seed 3 --checksums | cksum) && c=$($<TARGET_FILE:rhp> play --headless --players 5 --seed 4 | cksum) && [ \"$a\" = \"$b\" ] && [ \"$a\" != \"$c\" ] && echo same-seed-same-game")
+set_tests_properties(e2e.play_same_seed_same_transcript PROPERTIES PASS_REGULAR_EXPRESSION "same-seed-same-game")
+add_test(NAME e2e.play_perfect_bots_finish_all_rounds COMMAND rhp play --headless --players 3 --bot-errors 0)
+set_tests_properties(e2e.play_perfect_bots_finish_all_rounds PROPERTIES PASS_REGULAR_EXPRESSION "result: All 6 rounds played")
+add_test(NAME e2e.play_bad_arguments COMMAND rhp play --headless --players 2)
+set_tests_properties(e2e.play_bad_arguments PROPERTIES PASS_REGULAR_EXPRESSION "pointing is for 3 to 8 participants, not 2")
+add_test(NAME e2e.play_unknown_scenario COMMAND rhp play --headless --scenario chess)
+set_tests_properties(e2e.play_unknown_scenario PROPERTIES PASS_REGULAR_EXPRESSION "unknown scenario 'chess'")
+add_test(NAME e2e.help_lists_commands COMMAND rhp --help)
+set_tests_properties(e2e.help_lists_commands PROPERTIES PASS_REGULAR_EXPRESSION "play.*render.*pack.*bench.*demo")
+add_test(NAME e2e.bad_option_value COMMAND rhp render --scene moon --screenshot x.png)
+set_tests_properties(e2e.bad_option_value PROPERTIES PASS_REGULAR_EXPRESSION "--scene: moon not in \\{stage,classroom\\}" WILL_FAIL FALSE)

@@ -1,0 +1,145 @@
+// The `rhp` command line (CLI11 from Debian): one subcommand per job, each
+// with --help, checked values and clear errors.
+#include <CLI/CLI.hpp>
+
+#include "game/app/commands.h"
+
+namespace rhp::app {
+
+namespace {
+
+// Every subcommand's options, alive for the whole parse-and-run.
+struct AllOptions {
+  DemoOptions demo;
+  RuntimeBenchOptions runtime;
+  PaletteBenchOptions palette;
+  PacksBenchOptions packs;
+  RenderOptions render_bench;
+  PackCheckOptions pack_check;
+  RenderOptions render;
+  PlayOptions play;
+};
+
+void add_demo(CLI::App& app, int& code, AllOptions& all) {
+  DemoOptions* o = &all.demo;
+  auto* c = app.add_subcommand("demo", "headless demo of the avatar runtime: planned actions and motions");
+  c->add_option("--avatars", o->avatars, "avatars in the circle")->check(CLI::Range(2, 8));
+  c->add_option("--seconds", o->seconds, "length of the scripted session")->check(CLI::Range(1, 3600));
+  c->add_option("--seed", o->seed, "seed of the planners");
+  c->add_option("--behavior", o->behavior_path, "behavior model file")->check(CLI::ExistingFile);
+  c->add_option("--motion", o->motion_path, "motion model file")->check(CLI::ExistingFile);
+  c->callback([o, &code] { code = run_demo(*o); });
+}
+
+void add_bench(CLI::App& app, int& code, AllOptions& all) {
+  auto* bench = app.add_subcommand("bench", "benchmarks (Google Benchmark)");
+  bench->require_subcommand(1);
+
+  RuntimeBenchOptions* r = &all.runtime;
+  auto* rt = bench->add_subcommand("runtime", "cost of one avatar-frame of the runtime and allocations per frame");
+  rt->add_option("--avatars", r->avatars, "avatars")->check(CLI::Range(1, 1000000));
+  rt->add_flag("--json", r->json, "one JSON line");
+  rt->add_option("--min-time", r->min_time_s, "seconds to run at least")->check(CLI::PositiveNumber);
+  rt->add_option("--l2m", r->l2m, "local-to-model: incremental or full")
+      ->check(CLI::IsMember({"incremental", "full"}));
+  rt->add_option("--load", r->load, "typical or busy")->check(CLI::IsMember({"typical", "busy"}));
+  rt->add_option("--behavior", r->behavior_path, "behavior model file");
+  rt->add_option("--motion", r->motion_path, "motion model file");
+  rt->callback([r, &code] { code = run_runtime_bench(*r); });
+
+  PaletteBenchOptions* p = &all.palette;
+  auto* pa = bench->add_subcommand("palette", "retarget + skinning palettes per frame for a room of avatars");
+  pa->add_option("--avatars", p->avatars, "avatars")->check(CLI::Range(1, 100000));
+  pa->add_option("--packs", p->packs, "packs cycled over the avatars")->delimiter(',');
+  pa->add_flag("--json", p->json, "one JSON line");
+  pa->add_option("--min-time", p->min_time_s, "seconds to run at least")->check(CLI::PositiveNumber);
+  pa->callback([p, &code] { code = run_palette_bench(*p); });
+
+  PacksBenchOptions* k = &all.packs;
+  auto* pk = bench->add_subcommand("packs", "load time and heap of each bundled avatar pack");
+  pk->add_flag("--json", k->json, "one JSON line per pack");
+  pk->callback([k, &code] { code = run_packs_bench(*k); });
+
+  RenderOptions* d = &all.render_bench;
+  d->ticks = 0.0;
+  auto* rd = bench->add_subcommand("render", "frames per second offscreen (draw + glFinish)");
+  rd->add_option("--scene", d->scene, "stage or classroom")->check(CLI::IsMember({"stage", "classroom"}));
+  rd->add_option("--avatars", d->packs, "packs cycled over the avatars")->delimiter(',');
+  rd->add_option("--count", d->count, "avatars")->check(CLI::Range(1, 64));
+  rd->add_option("--action", d->action, "the action every avatar acts");
+  rd->add_option("--size", d->size, "WxH");
+  rd->add_option("--view", d->view, "overview or participant:N");
+  rd->add_flag("--json", d->json, "one JSON line");
+  rd->add_option("--min-time", d->min_time_s, "seconds to run at least")->check(CLI::PositiveNumber);
+  rd->callback([d, &code] { code = run_render_bench(*d); });
+}
+
+void add_pack(CLI::App& app, int& code, AllOptions& all) {
+  auto* pack = app.add_subcommand("pack", "avatar packs");
+  pack->require_subcommand(1);
+  PackCheckOptions* o = &all.pack_check;
+  auto* check = pack->add_subcommand(
+      "check", "validate a pack folder (every problem with its place) or a bare .glb/.vrm/.gltf (its bone mapping)");
+  check->add_option("path", o->path, "pack folder or figure file")->required()->check(CLI::ExistingPath);
+  check->callback([o, &code] { code = run_pack_check(*o); });
+}
+
+void add_render(CLI::App& app, int& code, AllOptions& all) {
+  RenderOptions* o = &all.render;
+  auto* c = app.add_subcommand("render", "draw a scene to a PNG (offscreen) or a window; headless: xvfb-run -a");
+  c->add_option("--scene", o->scene, "stage or classroom")->check(CLI::IsMember({"stage", "classroom"}));
+  c->add_option("--avatars", o->packs, "packs cycled over the avatars, e.g. human,robot,fish")->delimiter(',');
+  c->add_option("--count", o->count, "avatars (default: one per pack named)")->check(CLI::Range(1, 64));
+  c->add_option("--action,--pose", o->action, "neutral, pointing, hands_up, head_turn, ... (aimed at the next one)");
+  c->add_option("--ticks", o->ticks, "how far into the action, in sim ticks")->check(CLI::NonNegativeNumber);
+  c->add_option("--view", o->view, "overview or participant:N");
+  c->add_option("--size", o->size, "WxH, e.g. 1280x720");
+  c->add_option("--show-as", o->show_as, "show everyone as this pack, as a site may");
+  c->add_option("--screen-text", o->screen_text, "text on the classroom board");
+  auto* shot = c->add_option("--screenshot", o->screenshot, "write the frame to this PNG");
+  auto* win = c->add_flag("--window", o->window, "show a window instead");
+  shot->excludes(win);
+  c->callback([o, &code] { code = run_render(*o); });
+}
+
+void add_play(CLI::App& app, int& code, AllOptions& all) {
+  PlayOptions* o = &all.play;
+  auto* c = app.add_subcommand("play", "play a local game: you and bots (headless: bots only, with a transcript)");
+  c->add_flag("--headless", o->headless, "no window: bots play every seat and the transcript is printed");
+  c->add_option("--scenario", o->scenario, "pointing, or lesson:<name> (scripts/lessons/<name>.lua)");
+  c->add_option("--players", o->players, "seats in the game")->check(CLI::Range(1, 64));
+  c->add_option("--bots", o->bots, "how many seats bots take (default: all but yours)")->check(CLI::Range(0, 64));
+  c->add_option("--seed", o->seed, "seed of the room (same seed, same game)");
+  c->add_option("--bot-errors", o->bot_error_per_mille, "bot mistakes per 1000 prompts")->check(CLI::Range(0, 1000));
+  c->add_option("--bot-reaction", o->bot_reaction_ticks, "bot reaction time in ticks (30 per second)")
+      ->check(CLI::Range(0, 600));
+  c->add_option("--max-seconds", o->max_seconds, "stop the game after this long")->check(CLI::Range(1, 36000));
+  c->add_option("--avatars", o->packs, "packs the participants declare, cycled")->delimiter(',');
+  c->add_option("--show-as", o->show_as, "show everyone as this pack at this site");
+  c->add_flag("--checksums", o->checksums, "print the sim checksum every second");
+  c->callback([o, &code] { code = run_play(*o); });
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{"rhp — Real-time Human Proxy: meet, play and learn through avatars", "rhp"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "help for every command");
+  int code = 0;
+  AllOptions all;
+  add_play(app, code, all);
+  add_render(app, code, all);
+  add_pack(app, code, all);
+  add_bench(app, code, all);
+  add_demo(app, code, all);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  return code;
+}
+
+}  // namespace rhp::app

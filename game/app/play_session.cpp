@@ -1,0 +1,147 @@
+#include "game/app/play_session.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "rhp/symbol/symbol.h"
+
+namespace rhp::app {
+
+namespace {
+
+constexpr std::size_t kMaxScriptBytes = 1u << 20;
+
+Expected<std::string> read_script(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(path + ": cannot open the scenario script");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  if (text.size() > kMaxScriptBytes) return fail(path + ": over 1 MiB, too big for a scenario script");
+  return text;
+}
+
+// Lesson casts: the teacher and the students of paper 5.2, then more students.
+std::string seat_name(bool lesson, int i) {
+  if (lesson) {
+    static const char* kNames[] = {"Teacher", "Mr. Blue", "Mr. Green", "Mr. White"};
+    if (i < 4) return kNames[i];
+    return "Student " + std::to_string(i);
+  }
+  return "P" + std::to_string(i + 1);
+}
+
+std::string one_line(std::string s) {
+  for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos;) s.replace(i, 1, " / ");
+  return s;
+}
+
+}  // namespace
+
+std::string script_dir() {
+  if (const char* dir = std::getenv("RHP_SCRIPTS"); dir != nullptr && dir[0] != '\0') return dir;
+  return RHP_DEFAULT_SCRIPT_DIR;
+}
+
+Expected<ScenarioSource> load_scenario_source(const std::string& scenario) {
+  if (scenario == "pointing") {
+    const std::string path = script_dir() + "/pointing_game.lua";
+    auto text = read_script(path);
+    if (!text.ok()) return text.error();
+    return ScenarioSource{"scripts/pointing_game.lua", std::move(text).value()};
+  }
+  if (scenario.rfind("lesson:", 0) == 0) {
+    const std::string name = scenario.substr(7);
+    if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+      return fail("rhp play: lesson names are a-z, 0-9, '_' and '-', not '" + name + "'");
+    // A lesson is the shared lesson engine followed by the lesson's own file,
+    // run as one chunk named after the lesson (scripts/README.md).
+    auto engine = read_script(script_dir() + "/lessons/engine.lua");
+    if (!engine.ok()) return engine.error();
+    const std::string path = script_dir() + "/lessons/" + name + ".lua";
+    auto lesson = read_script(path);
+    if (!lesson.ok()) return lesson.error();
+    return ScenarioSource{"scripts/lessons/" + name + ".lua", engine.value() + "\n" + lesson.value()};
+  }
+  return fail("rhp play: unknown scenario '" + scenario + "' (pointing, or lesson:<name>)");
+}
+
+Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o, const SiteModels& models,
+                                                           int local_seat) {
+  auto source = load_scenario_source(o.scenario);
+  if (!source.ok()) return source.error();
+  const bool lesson = o.scenario.rfind("lesson:", 0) == 0;
+  game::sim::SimSetup setup;
+  setup.behavior = models.behavior.get();
+  setup.scenario_source = source.value().text;
+  setup.scenario_name = source.value().name;
+  setup.seed = o.seed;
+  for (int i = 0; i < o.players; ++i) {
+    game::sim::ParticipantSetup p;
+    p.name = seat_name(lesson, i);
+    p.role = lesson ? (i == 0 ? "teacher" : "student") : "player";
+    p.seat = i;
+    p.pack = o.packs.empty() ? "human" : o.packs[static_cast<std::size_t>(i) % o.packs.size()];
+    setup.participants.push_back(std::move(p));
+  }
+  auto sim = game::sim::Sim::create(setup);
+  if (!sim.ok()) return sim.error();
+  std::unique_ptr<PlaySession> s(new PlaySession());
+  s->sim_ = std::move(sim).value();
+  s->local_seat_ = local_seat;
+  const int bots = o.bots < 0 ? o.players - (local_seat >= 0 ? 1 : 0) : o.bots;
+  for (int i = 0, made = 0; i < o.players && made < bots; ++i) {
+    if (i == local_seat) continue;
+    game::bots::BotConfig c;
+    c.seed = o.seed;
+    c.error_per_mille = o.bot_error_per_mille;
+    c.reaction_ticks = o.bot_reaction_ticks;
+    s->bots_.emplace_back(i, c);
+    ++made;
+  }
+  return s;
+}
+
+void PlaySession::step(const std::vector<game::sim::Command>& local) {
+  for (auto& b : bots_) b.observe(*sim_);
+  commands_ = local;
+  const std::int32_t next = sim_->tick() + 1;
+  for (auto& b : bots_) b.commands_for(next, commands_);
+  sim_->advance(next, commands_);
+}
+
+std::string PlaySession::participant_name(int who) const {
+  const auto& ps = sim_->participants();
+  if (who >= 0 && static_cast<std::size_t>(who) < ps.size()) return ps[static_cast<std::size_t>(who)].name;
+  return "everyone";
+}
+
+void PlaySession::print_tick(std::FILE* out) const {
+  const std::int32_t tick = sim_->tick();
+  const auto& words = sim_->scenario_info().words;
+  for (const auto& c : commands_) {
+    const auto& s = c.symbol;
+    if (s.edge != rhp::symbol::Edge::start) continue;  // releases are not news
+    std::string what;
+    if (s.label == rhp::symbol::Label::say) {
+      const auto token = static_cast<std::size_t>(static_cast<std::uint16_t>(s.param[0]));
+      what = "says \"" + (token < words.size() ? words[token] : "#" + std::to_string(token)) + "\"";
+    } else if (s.label == rhp::symbol::Label::pointing && s.form == rhp::symbol::TargetForm::participant) {
+      what = "points at " + participant_name(s.param[0]);
+    } else {
+      what = rhp::symbol::to_string(s);
+    }
+    std::fprintf(out, "tick %5d  %-9s %s %s\n", tick, "do", participant_name(c.who).c_str(), what.c_str());
+  }
+  for (const auto& e : sim_->events()) {
+    const std::string kind(game::sim::kind_name(e.kind));
+    std::string text = one_line(e.text);
+    if (e.kind == game::sim::SimEvent::Kind::score) text += " (" + std::to_string(e.value) + ")";
+    if (e.kind == game::sim::SimEvent::Kind::prompt && text.empty()) continue;
+    const std::string who = e.who >= 0 ? participant_name(e.who) + ": " : "";
+    std::fprintf(out, "tick %5d  %-9s %s%s\n", tick, kind.c_str(), who.c_str(), text.c_str());
+  }
+}
+
+}  // namespace rhp::app

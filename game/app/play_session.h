@@ -1,0 +1,53 @@
+// game::app — one local game: the sim, the bots in their seats, and (with a
+// window) the presentation of every avatar. The loop around it decides how
+// often step() runs; headless it runs flat out and prints a transcript.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "game/app/commands.h"
+#include "game/app/site_assets.h"
+#include "game/bots/bot.h"
+#include "game/sim/sim.h"
+
+namespace rhp::app {
+
+// Scenario text and its chunk name for "pointing" or "lesson:<name>".
+struct ScenarioSource {
+  std::string name;  // chunk name, e.g. "scripts/pointing_game.lua"
+  std::string text;
+};
+Expected<ScenarioSource> load_scenario_source(const std::string& scenario);
+
+// Where scenario scripts are: $RHP_SCRIPTS, else the source tree's scripts/.
+std::string script_dir();
+
+class PlaySession {
+ public:
+  // `local_seat` is the seat a person plays (-1: none, bots everywhere).
+  static Expected<std::unique_ptr<PlaySession>> create(const PlayOptions& options, const SiteModels& models,
+                                                       int local_seat);
+
+  // Runs the next tick with the bots' commands and `local` (the person's).
+  void step(const std::vector<game::sim::Command>& local = {});
+  const game::sim::Sim& sim() const { return *sim_; }
+  const std::vector<game::sim::Command>& last_commands() const { return commands_; }
+  int local_seat() const { return local_seat_; }
+
+  // Transcript lines for the last tick (commands and events) to `out`.
+  void print_tick(std::FILE* out) const;
+  std::string participant_name(int who) const;
+
+ private:
+  PlaySession() = default;
+
+  std::unique_ptr<game::sim::Sim> sim_;
+  std::vector<game::bots::Bot> bots_;
+  std::vector<game::sim::Command> commands_;
+  int local_seat_ = -1;
+};
+
+}  // namespace rhp::app
