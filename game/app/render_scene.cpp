@@ -48,19 +48,21 @@ Expected<std::unique_ptr<RenderScene>> RenderScene::create(const SceneSpec& spec
       s->gpu_.push_back(std::make_unique<game::render::GpuFigure>(std::move(gpu).value()));
     }
     s->gpu_of_.push_back(it->second);
-    s->names_.push_back(name_for(spec.scene, i));
+    s->names_.push_back(i < spec.names.size() ? spec.names[i] : name_for(spec.scene, i));
+  }
+  // Where the others stand, seen from each avatar (its own frame), at chest height.
+  s->layouts_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::mat4 to_local = glm::inverse(s->placements_[i]);
+    for (std::size_t k = 0; k < addressable; ++k)
+      s->layouts_[i].push_back(glm::vec3(to_local * s->placements_[k] * glm::vec4(0.0f, 1.3f, 0.0f, 1.0f)));
   }
 
   if (!spec.action.empty() && spec.action != "neutral") {
     const auto& behavior = *models.behavior;
     const auto action = behavior.find(spec.action);
     if (!action) return fail("rhp render: unknown action \"" + spec.action + "\"");
-    // Where the others stand, seen from each avatar (its own frame), at chest height.
-    std::vector<glm::vec3> others(addressable);
     for (std::size_t i = 0; i < n; ++i) {
-      const glm::mat4 to_local = glm::inverse(s->placements_[i]);
-      for (std::size_t k = 0; k < addressable; ++k)
-        others[k] = glm::vec3(to_local * s->placements_[k] * glm::vec4(0.0f, 1.3f, 0.0f, 1.0f));
       behavior::ActionEvent e;
       e.tick = 0;
       e.action = *action;
@@ -75,11 +77,15 @@ Expected<std::unique_ptr<RenderScene>> RenderScene::create(const SceneSpec& spec
         e.from_symbol = true;
         e.symbol = symbol::Symbol::head_turn_to(target);
       }
-      s->presenters_[i].apply(e, motion::TargetLayout{others}, {});
+      s->apply(i, e);
     }
   }
   s->update(spec.ticks);
   return s;
+}
+
+void RenderScene::apply(std::size_t i, const behavior::ActionEvent& event, std::span<const Fixed> mental) {
+  presenters_[i].apply(event, motion::TargetLayout{layouts_[i]}, mental);
 }
 
 void RenderScene::update(double tick) {

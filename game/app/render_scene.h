@@ -27,6 +27,7 @@ struct SceneSpec {
   double ticks = 30.0;         // how far into the action (sim ticks at 30 Hz)
   std::string screen_text;     // the classroom board
   bool name_tags = true;
+  std::vector<std::string> names;  // name tags; empty: P1.. or the classroom cast
 };
 
 class RenderScene {
@@ -35,6 +36,9 @@ class RenderScene {
   static Expected<std::unique_ptr<RenderScene>> create(const SceneSpec& spec, const SiteModels& models,
                                                         const game::present::PackLibrary& library);
 
+  // Hands avatar `i` a planner event of the sim (presentation of a game).
+  void apply(std::size_t i, const behavior::ActionEvent& event, std::span<const Fixed> mental = {});
+  void set_screen_text(std::string text) { spec_.screen_text = std::move(text); }
   // Moves every avatar's motion to `tick` and rebuilds the draw list.
   void update(double tick);
   game::render::FrameDesc frame(const game::render::Camera& camera) const;
@@ -52,6 +56,7 @@ class RenderScene {
   std::vector<std::size_t> gpu_of_;                            // per avatar
   std::vector<std::string> names_;
   std::vector<game::render::AvatarDraw> draws_;
+  std::vector<std::vector<glm::vec3>> layouts_;  // per avatar: where the others are, in its frame
   std::vector<std::string> notes_;
 };
 
