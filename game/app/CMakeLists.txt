@@ -3,7 +3,7 @@
 # dispatches.
 add_library(game_app STATIC alloc_counter.cpp asset_dir.cpp bench_command.cpp cli.cpp demo_command.cpp pack_command.cpp
   play_command.cpp play_session.cpp play_window.cpp
-  render_command.cpp render_scene.cpp site_assets.cpp)
+  render_command.cpp render_scene.cpp sim_bench_command.cpp site_assets.cpp)
 add_library(game::app ALIAS game_app)
 target_compile_options(game_app PRIVATE ${RHP_WARNINGS})
 target_include_directories(game_app PUBLIC ${PROJECT_SOURCE_DIR})

@@ -14,6 +14,7 @@ struct AllOptions {
   RuntimeBenchOptions runtime;
   PaletteBenchOptions palette;
   PacksBenchOptions packs;
+  SimBenchOptions sim;
   RenderOptions render_bench;
   PackCheckOptions pack_check;
   RenderOptions render;
@@ -59,6 +60,17 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
   auto* pk = bench->add_subcommand("packs", "load time and heap of each bundled avatar pack");
   pk->add_flag("--json", k->json, "one JSON line per pack");
   pk->callback([k, &code] { code = run_packs_bench(*k); });
+
+  SimBenchOptions* m = &all.sim;
+  auto* sm = bench->add_subcommand("sim", "sim tick cost, the Lua rules' share, and fast-forward replay time");
+  sm->add_option("--scenario", m->scenario, "free_play, pointing or lesson:<name>");
+  sm->add_option("--participants", m->participants, "participants (bots)")->check(CLI::Range(1, 64));
+  sm->add_option("--seconds", m->seconds, "seconds of game to record and replay (3600: one hour)")
+      ->check(CLI::Range(1, 36000));
+  sm->add_option("--runs", m->runs, "replays to take the median of")->check(CLI::Range(1, 100));
+  sm->add_option("--seed", m->seed, "seed of the room");
+  sm->add_flag("--json", m->json, "one JSON line");
+  sm->callback([m, &code] { code = run_sim_bench(*m); });
 
   RenderOptions* d = &all.render_bench;
   d->ticks = 0.0;
@@ -106,7 +118,7 @@ void add_play(CLI::App& app, int& code, AllOptions& all) {
   PlayOptions* o = &all.play;
   auto* c = app.add_subcommand("play", "play a local game: you and bots (headless: bots only, with a transcript)");
   c->add_flag("--headless", o->headless, "no window: bots play every seat and the transcript is printed");
-  c->add_option("--scenario", o->scenario, "pointing, or lesson:<name> (scripts/lessons/<name>.lua)");
+  c->add_option("--scenario", o->scenario, "pointing, free_play, or lesson:<name> (scripts/lessons/<name>.lua)");
   c->add_option("--players", o->players, "seats in the game")->check(CLI::Range(1, 64));
   c->add_option("--bots", o->bots, "how many seats bots take (default: all but yours)")->check(CLI::Range(0, 64));
   c->add_option("--seed", o->seed, "seed of the room (same seed, same game)");

@@ -49,6 +49,16 @@ struct PacksBenchOptions {
 };
 int run_packs_bench(const PacksBenchOptions& o);
 
+struct SimBenchOptions {
+  std::string scenario = "free_play";
+  int participants = 4;
+  int seconds = 60;  // of game recorded, then replayed
+  int runs = 3;
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+int run_sim_bench(const SimBenchOptions& o);
+
 struct PackCheckOptions {
   std::string path;
 };

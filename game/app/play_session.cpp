@@ -51,6 +51,12 @@ Expected<ScenarioSource> load_scenario_source(const std::string& scenario) {
     if (!text.ok()) return text.error();
     return ScenarioSource{"scripts/pointing_game.lua", std::move(text).value()};
   }
+  if (scenario == "free_play") {
+    const std::string path = script_dir() + "/free_play.lua";
+    auto text = read_script(path);
+    if (!text.ok()) return text.error();
+    return ScenarioSource{"scripts/free_play.lua", std::move(text).value()};
+  }
   if (scenario.rfind("lesson:", 0) == 0) {
     const std::string name = scenario.substr(7);
     if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
@@ -64,7 +70,7 @@ Expected<ScenarioSource> load_scenario_source(const std::string& scenario) {
     if (!lesson.ok()) return lesson.error();
     return ScenarioSource{"scripts/lessons/" + name + ".lua", engine.value() + "\n" + lesson.value()};
   }
-  return fail("rhp play: unknown scenario '" + scenario + "' (pointing, or lesson:<name>)");
+  return fail("rhp play: unknown scenario '" + scenario + "' (pointing, free_play, or lesson:<name>)");
 }
 
 Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o, const SiteModels& models,

@@ -84,3 +84,8 @@ add_test(NAME e2e.help_lists_commands COMMAND rhp --help)
 set_tests_properties(e2e.help_lists_commands PROPERTIES PASS_REGULAR_EXPRESSION "play.*render.*pack.*bench.*demo")
 add_test(NAME e2e.bad_option_value COMMAND rhp render --scene moon --screenshot x.png)
 set_tests_properties(e2e.bad_option_value PROPERTIES PASS_REGULAR_EXPRESSION "--scene: moon not in \\{stage,classroom\\}" WILL_FAIL FALSE)
+add_test(NAME e2e.bench_sim_json COMMAND rhp bench sim --participants 8 --seconds 20 --runs 2 --json)
+set_tests_properties(e2e.bench_sim_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "^\\{\"benchmark\":\"sim\",\"scenario\":\"free_play\",\"participants\":8,\"ticks\":600,.*\"us_per_tick\":[0-9.]+")
+add_test(NAME e2e.play_free_play COMMAND rhp play --headless --scenario free_play --players 12 --max-seconds 20)
+set_tests_properties(e2e.play_free_play PROPERTIES PASS_REGULAR_EXPRESSION "score .*\nresult: not finished after 20 s")
