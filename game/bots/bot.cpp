@@ -23,10 +23,16 @@ std::pair<std::string, std::string> verb_of(const std::string& item) {
   return {item.substr(0, colon), item.substr(colon + 1)};
 }
 
+// A prompt item has no spaces, so a word with spaces ("Nice to meet you!") is
+// written with _ for each space; an exact match comes first.
 int token_of(const sim::Sim& sim, const std::string& word) {
   const auto& words = sim.scenario_info().words;
   for (std::size_t i = 0; i < words.size(); ++i)
     if (words[i] == word) return static_cast<int>(i);
+  std::string spaced = word;
+  std::replace(spaced.begin(), spaced.end(), '_', ' ');
+  for (std::size_t i = 0; i < words.size(); ++i)
+    if (words[i] == spaced) return static_cast<int>(i);
   return -1;
 }
 
