@@ -37,7 +37,15 @@ local function validate(L)
   if type(L.name) ~= "string" or not L.name:match("^[%w_]+$") then
     lesson_error("LESSON.name must be a word of letters, digits and _")
   end
+  for k in pairs(L) do
+    if not (k == "name" or k == "title" or k == "roles" or k == "lines" or k == "transfer_rules") then
+      lesson_error("LESSON: unknown field %s", tostring(k))
+    end
+  end
   if L.title ~= nil and type(L.title) ~= "string" then lesson_error("LESSON.title must be a string") end
+  if L.transfer_rules ~= nil and type(L.transfer_rules) ~= "string" then
+    lesson_error("LESSON.transfer_rules must be a situation name")
+  end
   if type(L.roles) ~= "table" or #L.roles == 0 or #L.roles > 26 then
     lesson_error("LESSON.roles must list 1 to 26 roles, e.g. {\"A\", \"B\", \"C\"}")
   end
@@ -124,7 +132,7 @@ local function lesson_scenario(L)
     words = words,
     min_players = #L.roles + 1,
     max_players = 41, -- a teacher and a 40-student classroom
-    transfer_rules = "classroom",
+    transfer_rules = L.transfer_rules or "seated", -- students sit at their desks
     on_error = "end",
   }
   local title = L.title or L.name

@@ -123,6 +123,7 @@ TEST(Lesson, WordsAreTheDistinctCues) {
   EXPECT_EQ(sim->scenario_info().words, want);
   EXPECT_EQ(sim->scenario_info().name, "lesson:introductions");
   EXPECT_EQ(sim->scenario_info().min_players, 4);
+  EXPECT_EQ(sim->scenario_info().transfer_rules, "seated") << "the students sit at their desks";
 }
 
 TEST(Lesson, AWrongPointingGetsFeedbackAndARetry) {
@@ -391,6 +392,11 @@ TEST(Lesson, BadLessonDataIsRefusedNamingTheFileAndTheLine) {
     ASSERT_FALSE(sim.ok());
     EXPECT_EQ(sim.error().message, c.message);
   }
+  auto typo = Sim::create(
+      classroom(lesson_chunk("local LESSON = {name = \"x\", rols = {}, roles = {\"A\"}, lines = {}}"),
+                "scripts/lessons/x.lua"));
+  ASSERT_FALSE(typo.ok());
+  EXPECT_EQ(typo.error().message, "scripts/lessons/x.lua: LESSON: unknown field rols");
   auto sim = Sim::create(classroom(lesson_chunk("-- no lesson here\n"), "scripts/lessons/empty.lua"));
   ASSERT_FALSE(sim.ok());
   EXPECT_EQ(sim.error().message,
