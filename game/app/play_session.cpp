@@ -61,14 +61,15 @@ Expected<ScenarioSource> load_scenario_source(const std::string& scenario) {
     const std::string name = scenario.substr(7);
     if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
       return fail("rhp play: lesson names are a-z, 0-9, '_' and '-', not '" + name + "'");
-    // A lesson is the shared lesson engine followed by the lesson's own file,
-    // run as one chunk named after the lesson (scripts/README.md).
-    auto engine = read_script(script_dir() + "/lessons/engine.lua");
-    if (!engine.ok()) return engine.error();
+    // A lesson is its own file followed by the shared lesson engine, run as one
+    // chunk named after the lesson, so errors in the lesson carry its own line
+    // numbers (scripts/README.md).
     const std::string path = script_dir() + "/lessons/" + name + ".lua";
     auto lesson = read_script(path);
     if (!lesson.ok()) return lesson.error();
-    return ScenarioSource{"scripts/lessons/" + name + ".lua", engine.value() + "\n" + lesson.value()};
+    auto engine = read_script(script_dir() + "/lessons/engine.lua");
+    if (!engine.ok()) return engine.error();
+    return ScenarioSource{"scripts/lessons/" + name + ".lua", lesson.value() + "\n" + engine.value()};
   }
   return fail("rhp play: unknown scenario '" + scenario + "' (pointing, free_play, or lesson:<name>)");
 }

@@ -89,3 +89,11 @@ set_tests_properties(e2e.bench_sim_json PROPERTIES
   PASS_REGULAR_EXPRESSION "^\\{\"benchmark\":\"sim\",\"scenario\":\"free_play\",\"participants\":8,\"ticks\":600,.*\"us_per_tick\":[0-9.]+")
 add_test(NAME e2e.play_free_play COMMAND rhp play --headless --scenario free_play --players 12 --max-seconds 20)
 set_tests_properties(e2e.play_free_play PROPERTIES PASS_REGULAR_EXPRESSION "score .*\nresult: not finished after 20 s")
+foreach(lesson introductions directions)
+  add_test(NAME e2e.play_lesson_${lesson} COMMAND rhp play --headless --scenario lesson:${lesson} --seed 3 --bot-errors 0)
+  set_tests_properties(e2e.play_lesson_${lesson} PROPERTIES
+    PASS_REGULAR_EXPRESSION "Please play the role of A.*\nresult: Lesson ${lesson} finished"
+    FAIL_REGULAR_EXPRESSION "script_error")
+endforeach()
+add_test(NAME e2e.play_unknown_lesson COMMAND rhp play --headless --scenario lesson:nosuch)
+set_tests_properties(e2e.play_unknown_lesson PROPERTIES PASS_REGULAR_EXPRESSION "scripts/lessons/nosuch.lua: cannot open")
