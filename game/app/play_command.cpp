@@ -11,11 +11,8 @@
 
 namespace rhp::app {
 
-int run_play_window(const PlayOptions& o, const SiteModels& models);
 
-namespace {
-
-int run_headless(const PlayOptions& o, const SiteModels& models) {
+int run_play_headless(const PlayOptions& o, const SiteModels& models) {
   auto session = PlaySession::create(o, models, -1);
   if (!session.ok()) {
     std::fprintf(stderr, "rhp play: %s\n", session.error().message.c_str());
@@ -41,19 +38,17 @@ int run_headless(const PlayOptions& o, const SiteModels& models) {
   return script_failed ? 1 : 0;
 }
 
-}  // namespace
-
 int run_play(const PlayOptions& o) {
   auto models = load_site_models();
   if (!models.ok()) {
     std::fprintf(stderr, "rhp play: %s\n", models.error().message.c_str());
     return 1;
   }
-  if (o.headless) return run_headless(o, models.value());
+  if (o.headless) return run_play_headless(o, models.value());
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || display[0] == '\0') {
     std::fprintf(stderr, "rhp play: no display; playing headless with bots in every seat (--headless)\n");
-    return run_headless(o, models.value());
+    return run_play_headless(o, models.value());
   }
   return run_play_window(o, models.value());
 }

@@ -25,6 +25,10 @@ Expected<ScenarioSource> load_scenario_source(const std::string& scenario);
 // Where scenario scripts are: $RHP_SCRIPTS, else the source tree's scripts/.
 std::string script_dir();
 
+// The two ways `rhp play` runs (play_command.cpp, play_window.cpp).
+int run_play_headless(const PlayOptions& o, const SiteModels& models);
+int run_play_window(const PlayOptions& o, const SiteModels& models);
+
 class PlaySession {
  public:
   // `local_seat` is the seat a person plays (-1: none, bots everywhere).

@@ -5,9 +5,13 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <algorithm>
 #include <cstring>
 #include <utility>
+#include <vector>
 
 #include "game/render/gl_program.h"
 #include "rhp/core/log.h"
@@ -23,6 +27,40 @@ int g_glfw_users = 0;
 
 void on_glfw_error(int code, const char* description) {
   g_glfw_error = description != nullptr ? description : ("GLFW error " + std::to_string(code));
+}
+
+// Sanitizer builds only: keep the GL driver's shared objects mapped until exit.
+// GLFW and Mesa dlclose the driver (llvmpipe, LLVM) when the last context goes;
+// LeakSanitizer runs after that, cannot name the library of a driver-internal
+// allocation any more, and so reports it as ours. Pinning what one context
+// loaded (RTLD_NOLOAD | RTLD_NODELETE: nothing new is loaded) keeps library
+// names in the reports, so tests/game/render/lsan.supp can match them; leak
+// detection itself is untouched. Release builds unload the driver as usual.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kPinDriver = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kPinDriver = true;
+#else
+constexpr bool kPinDriver = false;
+#endif
+#else
+constexpr bool kPinDriver = false;
+#endif
+
+void pin_loaded_libraries() {
+  static bool pinned = false;
+  if (pinned) return;
+  pinned = true;
+  std::vector<std::string> loaded;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* data) {
+        if (info->dlpi_name != nullptr && info->dlpi_name[0] != '\0')
+          static_cast<std::vector<std::string>*>(data)->emplace_back(info->dlpi_name);
+        return 0;
+      },
+      &loaded);
+  for (const std::string& path : loaded) dlopen(path.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
 }
 
 rhp::Error context_error(const std::string& reason) {
@@ -161,6 +199,7 @@ rhp::Expected<Context> Context::create(const ContextOptions& options) {
   }
   state->renderer = gl_string(GL_RENDERER);
   state->version = gl_string(GL_VERSION);
+  if (kPinDriver) pin_loaded_libraries();
   glfwSwapInterval(0);  // never wait for vsync: the caller paces frames
 
   if (state->offscreen) {

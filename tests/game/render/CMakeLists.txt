@@ -10,7 +10,7 @@ set(lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_
 set(CMAKE_CROSSCOMPILING_EMULATOR ${CMAKE_COMMAND} -E env ${lsan} ${RHP_FLOCK} /tmp/rhp-render-xvfb.lock
     ${RHP_XVFB_RUN} -a -s "-screen 0 1280x720x24 -noreset")
 rhp_test(game_render_tests
-  SOURCES context_test.cpp gl_driver_pin.cpp gpu_figure_test.cpp image_test.cpp renderer_test.cpp scene_layout_test.cpp
+  SOURCES context_test.cpp gpu_figure_test.cpp image_test.cpp renderer_test.cpp scene_layout_test.cpp
   DEPS game::render rhp::figure nlohmann_json::nlohmann_json)
 target_include_directories(game_render_tests SYSTEM PRIVATE ${RHP_STB_INCLUDE_DIR})
 
