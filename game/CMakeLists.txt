@@ -1,4 +1,4 @@
-foreach(part sim bots render present)
+foreach(part sim bots render present ui)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
