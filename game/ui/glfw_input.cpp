@@ -4,7 +4,8 @@
 #include <GLFW/glfw3.h>
 
 #include <array>
-#include <cstdio>
+#include <string>
+#include <utility>
 
 #include "game/ui/input.h"
 

@@ -1,8 +1,8 @@
 #include "game/ui/input.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
+#include <string>
 
 #include "rhp/core/assert.h"
 
