@@ -14,9 +14,6 @@ using rhp::symbol::Symbol;
 
 namespace {
 
-constexpr std::uint8_t kKeyboardBit = 1;
-constexpr std::uint8_t kGamepadBit = 2;
-
 bool is_gesture_key(int k) {
   return (k >= key::k1 && k <= key::k9) || k == key::kH || k == key::kL || k == key::kR || k == key::kT;
 }
@@ -98,43 +95,42 @@ void InputMapper::set_aim_targets(const std::vector<AimTarget>& targets) {
   }
 }
 
-void InputMapper::start(std::uint8_t source_bit, const Symbol& s, std::vector<Symbol>& out) {
+void InputMapper::start(const Symbol& s, std::vector<Symbol>& out) {
   for (int i = 0; i < held_count_; ++i) {
     if (held_[i].start == s) {
-      if ((held_[i].holders & source_bit) == 0) held_[i].holders |= source_bit;  // the other source holds it
+      ++held_[i].holds;  // already held by another key or button: no second start
       return;
     }
   }
   RHP_ASSERT(held_count_ < kMaxHeld, "InputMapper: more gestures held than kMaxHeld");
-  held_[held_count_++] = Held{s, source_bit};
+  held_[held_count_++] = Held{s, 1};
   out.push_back(s);
 }
 
-void InputMapper::release(std::uint8_t source_bit, const Symbol& s, std::vector<Symbol>& out) {
+void InputMapper::release(const Symbol& s, std::vector<Symbol>& out) {
   for (int i = 0; i < held_count_; ++i) {
     if (held_[i].start != s) continue;
-    held_[i].holders = static_cast<std::uint8_t>(held_[i].holders & ~source_bit);
-    if (held_[i].holders == 0) {
+    if (--held_[i].holds == 0) {
       held_[i] = held_[--held_count_];
       out.push_back(s.released());
     }
     return;
   }
+  RHP_ASSERT(false, "InputMapper: a slot released a symbol nobody held");
 }
 
-void InputMapper::hold(std::uint8_t source_bit, std::optional<Symbol>& slot, std::optional<Symbol> next,
-                       std::vector<Symbol>& out) {
+void InputMapper::hold(std::optional<Symbol>& slot, std::optional<Symbol> next, std::vector<Symbol>& out) {
   if (slot == next) return;
-  if (slot) release(source_bit, *slot, out);
+  if (slot) release(*slot, out);
   slot = next;
-  if (slot) start(source_bit, *slot, out);
+  if (slot) start(*slot, out);
 }
 
-void InputMapper::release_source(std::uint8_t source_bit, std::vector<Symbol>& out) {
-  if (source_bit == kKeyboardBit) {
-    for (std::optional<Symbol>& slot : key_held_) hold(source_bit, slot, std::nullopt, out);
+void InputMapper::release_source(bool keyboard, std::vector<Symbol>& out) {
+  if (keyboard) {
+    for (std::optional<Symbol>& slot : key_held_) hold(slot, std::nullopt, out);
   } else {
-    for (std::optional<Symbol>& slot : pad_held_) hold(source_bit, slot, std::nullopt, out);
+    for (std::optional<Symbol>& slot : pad_held_) hold(slot, std::nullopt, out);
   }
 }
 
@@ -175,7 +171,7 @@ void InputMapper::on_key(const KeyEvent& event, std::vector<Symbol>& out) {
   if (event.key < 0 || event.key >= kKeyCodes || event.action == KeyAction::repeat) return;
   std::optional<Symbol>& slot = key_held_[static_cast<std::size_t>(event.key)];
   if (event.action == KeyAction::release) {
-    hold(kKeyboardBit, slot, std::nullopt, out);
+    hold(slot, std::nullopt, out);
     return;
   }
   if (slot) return;  // a second press without a release: no repeat
@@ -184,10 +180,10 @@ void InputMapper::on_key(const KeyEvent& event, std::vector<Symbol>& out) {
   last_source_ = InputSource::keyboard;
   if (s->label == rhp::symbol::Label::pointing) {
     // One pointing per source: a new digit moves the point.
-    for (int d = key::k1; d <= key::k9; ++d) hold(kKeyboardBit, key_held_[d], std::nullopt, out);
+    for (int d = key::k1; d <= key::k9; ++d) hold(key_held_[d], std::nullopt, out);
     last_pointed_ = static_cast<ParticipantId>(s->param[0]);
   }
-  hold(kKeyboardBit, slot, s, out);
+  hold(slot, s, out);
 }
 
 void InputMapper::update_aim(const GamepadState& state) {
@@ -215,7 +211,7 @@ void InputMapper::on_gamepad(const GamepadState& state, std::vector<Symbol>& out
   // held across release_all() from starting again until it is pressed anew.
   if (!pressed(pad::kA)) {
     pad_point_live_ = false;
-    hold(kGamepadBit, slot(pad::kA), std::nullopt, out);
+    hold(slot(pad::kA), std::nullopt, out);
   } else {
     if (went_down(pad::kA)) pad_point_live_ = true;
     if (pad_point_live_ && aimed_) {
@@ -223,7 +219,7 @@ void InputMapper::on_gamepad(const GamepadState& state, std::vector<Symbol>& out
       if (slot(pad::kA) != s) {
         last_source_ = InputSource::gamepad;
         last_pointed_ = aimed_;
-        hold(kGamepadBit, slot(pad::kA), s, out);
+        hold(slot(pad::kA), s, out);
       }
     }
   }
@@ -231,10 +227,10 @@ void InputMapper::on_gamepad(const GamepadState& state, std::vector<Symbol>& out
   // The rest start on the press edge and keep their symbol until the button is up.
   const auto edge = [&](int b, const std::optional<Symbol>& s) {
     if (!pressed(b)) {
-      hold(kGamepadBit, slot(b), std::nullopt, out);
+      hold(slot(b), std::nullopt, out);
     } else if (went_down(b) && s && !slot(b)) {
       last_source_ = InputSource::gamepad;
-      hold(kGamepadBit, slot(b), s, out);
+      hold(slot(b), s, out);
     }
   };
   edge(pad::kY, Symbol::hands_up());
@@ -253,15 +249,15 @@ void InputMapper::on_gamepad(const GamepadState& state, std::vector<Symbol>& out
 }
 
 void InputMapper::on_gamepad_disconnected(std::vector<Symbol>& out) {
-  release_source(kGamepadBit, out);
+  release_source(false, out);
   pad_prev_ = GamepadState{};  // the next gamepad starts from nothing pressed
   pad_point_live_ = false;
 }
 
 void InputMapper::release_all(std::vector<Symbol>& out) {
   // pad_prev_ stays: a button still held must be let go and pressed again.
-  release_source(kKeyboardBit, out);
-  release_source(kGamepadBit, out);
+  release_source(true, out);
+  release_source(false, out);
   pad_point_live_ = false;
 }
 

@@ -85,9 +85,9 @@ struct AimTarget {
 
 // Turns key events and gamepad polls into symbol edges. Every start is followed
 // by exactly one release (key up, button up, retarget, disconnect or
-// release_all()); holding a key or button never repeats a start. The keyboard
-// and the gamepad hold gestures separately: a gesture both hold starts once and
-// is released when the last one lets go. Symbols are appended to a caller-owned
+// release_all()); holding a key or button never repeats a start. A gesture held
+// by several keys or buttons at once (keyboard and pad, a word's two buttons)
+// starts once and is released when the last of them lets go. Symbols are appended to a caller-owned
 // vector, so a steady frame with a reserved vector does not allocate.
 //
 // Key map: 1..9 point at participant 0..8 (while held; pressing another digit
@@ -131,17 +131,17 @@ class InputMapper {
  private:
   struct Held {
     rhp::symbol::Symbol start;  // the start edge that is held
-    std::uint8_t holders = 0;   // bit per source
+    std::uint8_t holds = 0;     // key and button slots holding it (two buttons of a word, key + pad)
   };
-  static constexpr int kMaxHeld = 32;  // digits + H L R T + words, for two sources
+  static constexpr int kMaxHeld = 32;  // distinct held symbols: 2 points, 2 head turns, 3 hands, 16 words
 
   explicit InputMapper(const InputBindings& bindings);
-  void start(std::uint8_t source_bit, const rhp::symbol::Symbol& s, std::vector<rhp::symbol::Symbol>& out);
-  void release(std::uint8_t source_bit, const rhp::symbol::Symbol& s, std::vector<rhp::symbol::Symbol>& out);
-  void release_source(std::uint8_t source_bit, std::vector<rhp::symbol::Symbol>& out);
+  void start(const rhp::symbol::Symbol& s, std::vector<rhp::symbol::Symbol>& out);
+  void release(const rhp::symbol::Symbol& s, std::vector<rhp::symbol::Symbol>& out);
+  void release_source(bool keyboard, std::vector<rhp::symbol::Symbol>& out);
   // Moves what `slot` holds to `next` (release the old, start the new); nullopt releases.
-  void hold(std::uint8_t source_bit, std::optional<rhp::symbol::Symbol>& slot,
-            std::optional<rhp::symbol::Symbol> next, std::vector<rhp::symbol::Symbol>& out);
+  void hold(std::optional<rhp::symbol::Symbol>& slot, std::optional<rhp::symbol::Symbol> next,
+            std::vector<rhp::symbol::Symbol>& out);
   std::optional<rhp::symbol::ParticipantId> head_turn_target() const;
   std::optional<rhp::symbol::Symbol> key_gesture(int key) const;
   void update_aim(const GamepadState& state);
