@@ -129,6 +129,7 @@ void add_play(CLI::App& app, int& code, AllOptions& all) {
   c->add_option("--avatars", o->packs, "packs the participants declare, cycled")->delimiter(',');
   c->add_option("--show-as", o->show_as, "show everyone as this pack at this site");
   c->add_flag("--checksums", o->checksums, "print the sim checksum every second");
+  c->add_option("--screenshot", o->screenshot, "with a window: write the last frame to this PNG");
   c->callback([o, &code] { code = run_play(*o); });
 }
 

@@ -95,6 +95,7 @@ struct PlayOptions {
   std::vector<std::string> packs = {"human", "robot", "fish"};
   std::string show_as;
   bool checksums = false;  // print the sim checksum every second
+  std::string screenshot;  // with a window: write the last frame here
 };
 int run_play(const PlayOptions& o);
 

@@ -12,6 +12,7 @@
 #include "game/app/render_scene.h"
 #include "game/app/site_assets.h"
 #include "game/render/context.h"
+#include "game/render/image.h"
 #include "game/ui/hud.h"
 #include "game/ui/input.h"
 
@@ -107,7 +108,7 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     const glm::vec3 head(scene.value()->placements()[p] * glm::vec4(0.0f, 1.5f, 0.0f, 1.0f));
     if (auto px = game::render::to_pixels(camera, w, h, head))
       aims.push_back({static_cast<rhp::symbol::ParticipantId>(p),
-                      glm::degrees(std::atan2(-(px->y - h * 0.5f), px->x - w * 0.5f))});
+                      glm::degrees(std::atan2(-(px->y - static_cast<float>(h) * 0.5f), px->x - static_cast<float>(w) * 0.5f))});
   }
   mapper.value().set_aim_targets(aims);
   auto input = game::ui::GlfwInput::create(std::move(mapper).value());
@@ -163,8 +164,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
       if (sim.finished() && finished_at < 0) finished_at = sim.tick();
     }
     // Five seconds after the end (or at the time limit) the window closes itself.
-    if ((finished_at >= 0 && sim.tick() - finished_at > 5 * game::sim::kTicksPerSecond) || sim.tick() >= last_tick)
-      break;
+    const bool last_frame =
+        (finished_at >= 0 && sim.tick() - finished_at > 5 * game::sim::kTicksPerSecond) || sim.tick() >= last_tick;
 
     scene.value()->set_screen_text(sim.screen_text());
     scene.value()->update(sim.tick() + accumulator / kTick);
@@ -187,7 +188,14 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     context.value().bind_target();
     if (auto st = hud.value().draw(model, context.value().width(), context.value().height()); !st.ok())
       std::fprintf(stderr, "rhp play: %s\n", st.error().message.c_str());
+    if (last_frame && !o.screenshot.empty()) {
+      if (auto st = game::render::write_png(context.value().read_pixels(), o.screenshot); !st.ok())
+        std::fprintf(stderr, "rhp play: %s\n", st.error().message.c_str());
+      else
+        std::printf("rhp play: last frame -> %s\n", o.screenshot.c_str());
+    }
     context.value().present();
+    if (last_frame) break;
   }
   std::printf("result: %s\n", sim.finished() ? sim.result().c_str() : "not finished");
   std::printf("ticks: %d, checksum: %016llx\n", sim.tick(), static_cast<unsigned long long>(sim.checksum()));

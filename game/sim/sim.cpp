@@ -201,6 +201,7 @@ void Sim::finish(std::string_view result) {
   finished_ = true;
   result_ = std::string(result);
   timers_.clear();
+  for (auto& p : prompts_) p.clear();  // game over: nobody is expected to do anything
   emit(SimEvent::Kind::finish, -1, result_);
 }
 

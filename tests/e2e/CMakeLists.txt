@@ -97,3 +97,9 @@ foreach(lesson introductions directions)
 endforeach()
 add_test(NAME e2e.play_unknown_lesson COMMAND rhp play --headless --scenario lesson:nosuch)
 set_tests_properties(e2e.play_unknown_lesson PROPERTIES PASS_REGULAR_EXPRESSION "scripts/lessons/nosuch.lua: cannot open")
+# `rhp play` in a window (Xvfb): bots in every seat but yours, real-time ticks,
+# the HUD, and the last frame as a PNG.
+add_test(NAME e2e.play_window COMMAND ${rhp_under_x} play --players 4 --max-seconds 2
+         --screenshot ${CMAKE_CURRENT_BINARY_DIR}/play.png)
+set_tests_properties(e2e.play_window PROPERTIES
+  PASS_REGULAR_EXPRESSION "in a window, 4 participants \\(you are P1, bots play the rest\\).*last frame -> .*play.png.*\nticks: 60,")

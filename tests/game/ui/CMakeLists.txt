@@ -1,6 +1,6 @@
 # The mapper needs no display; the HUD and GlfwInput run under xvfb-run with the
-# same launcher as tests/game/render (flock, -noreset, lsan.supp, and its
-# gl_driver_pin.cpp so LeakSanitizer can still name the GL driver's libraries).
+# same launcher as tests/game/render (flock, -noreset, lsan.supp; sanitizer
+# builds pin the GL driver in game::render's Context, so leak reports name it).
 rhp_test(game_ui_tests SOURCES input_test.cpp DEPS game::ui)
 
 find_program(RHP_XVFB_RUN xvfb-run REQUIRED DOC "xvfb + xauth (tools/setup installs them)")
@@ -11,7 +11,7 @@ set(lsan "LSAN_OPTIONS=suppressions=${render_tests}/lsan.supp:print_suppressions
 
 set(CMAKE_CROSSCOMPILING_EMULATOR ${CMAKE_COMMAND} -E env ${lsan} ${RHP_FLOCK} /tmp/rhp-render-xvfb.lock
     ${RHP_XVFB_RUN} -a -s "-screen 0 1280x720x24 -noreset")
-rhp_test(game_ui_hud_tests SOURCES hud_test.cpp ${render_tests}/gl_driver_pin.cpp
+rhp_test(game_ui_hud_tests SOURCES hud_test.cpp
   DEPS game::ui game::render PkgConfig::RHP_UI_TEST_EPOXY)
 
 # No X server on purpose: DISPLAY points at one that does not exist.
