@@ -1,7 +1,8 @@
 #include "game/app/alloc_counter.h"
 
-#include <atomic>
 #include <malloc.h>
+
+#include <atomic>
 #include <cstdlib>
 #include <new>
 

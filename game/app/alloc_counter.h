@@ -10,4 +10,4 @@ namespace rhp::app {
 std::uint64_t allocation_count();
 // Heap bytes allocated through operator new and not yet freed.
 std::size_t live_heap_bytes();
-}
+}  // namespace rhp::app

@@ -85,15 +85,16 @@ int run_palette_bench(const PaletteBenchOptions& o) {
     return 1;
   }
   if (json) {
-    std::printf("{\"benchmark\":\"palette\",\"avatars\":%d,\"joints\":%zu,\"frames\":%lld,"
-                "\"us_per_frame\":%.2f,\"allocs_per_frame\":%.3f}\n",
-                r.avatars, r.joints_per_frame, static_cast<long long>(r.frames), r.us_per_frame,
-                r.allocs_per_frame);
+    std::printf(
+        "{\"benchmark\":\"palette\",\"avatars\":%d,\"joints\":%zu,\"frames\":%lld,"
+        "\"us_per_frame\":%.2f,\"allocs_per_frame\":%.3f}\n",
+        r.avatars, r.joints_per_frame, static_cast<long long>(r.frames), r.us_per_frame, r.allocs_per_frame);
   } else {
     std::printf("palette: %d avatars (%zu joints in all), %lld frames\n", r.avatars, r.joints_per_frame,
                 static_cast<long long>(r.frames));
-    std::printf("  %.2f us per frame for all avatars (retarget + skinning palette), %.3f allocations per frame\n",
-                r.us_per_frame, r.allocs_per_frame);
+    std::printf(
+        "  %.2f us per frame for all avatars (retarget + skinning palette), %.3f allocations per frame\n",
+        r.us_per_frame, r.allocs_per_frame);
   }
   return 0;
 }
@@ -108,7 +109,8 @@ int run_packs_bench(const PacksBenchOptions& o) {
   bench::PackLoadConfig config;
   config.context = models.value().pack_context();
   config.live_heap_bytes = live_heap_bytes;
-  for (const char* name : {"human", "robot", "fish"}) config.folders.push_back(asset_dir() + "/avatars/" + name);
+  for (const char* name : {"human", "robot", "fish"})
+    config.folders.push_back(asset_dir() + "/avatars/" + name);
   std::vector<bench::PackLoadResult> results;
   std::string error;
   if (!bench::run_pack_load_bench(config, results, error)) {
@@ -117,13 +119,15 @@ int run_packs_bench(const PacksBenchOptions& o) {
   }
   for (const auto& r : results) {
     if (json)
-      std::printf("{\"benchmark\":\"pack_load\",\"pack\":\"%s\",\"file_bytes\":%zu,\"joints\":%zu,"
-                  "\"vertices\":%zu,\"load_ms_median\":%.3f,\"heap_bytes\":%zu}\n",
-                  r.name.c_str(), r.figure_file_bytes, r.joints, r.vertices, r.ms_median, r.heap_bytes);
+      std::printf(
+          "{\"benchmark\":\"pack_load\",\"pack\":\"%s\",\"file_bytes\":%zu,\"joints\":%zu,"
+          "\"vertices\":%zu,\"load_ms_median\":%.3f,\"heap_bytes\":%zu}\n",
+          r.name.c_str(), r.figure_file_bytes, r.joints, r.vertices, r.ms_median, r.heap_bytes);
     else
-      std::printf("%-6s  %7.1f KiB file, %3zu joints, %6zu vertices: load %.2f ms (median of %d), heap %.1f KiB\n",
-                  r.name.c_str(), static_cast<double>(r.figure_file_bytes) / 1024.0, r.joints, r.vertices,
-                  r.ms_median, config.repeats, static_cast<double>(r.heap_bytes) / 1024.0);
+      std::printf(
+          "%-6s  %7.1f KiB file, %3zu joints, %6zu vertices: load %.2f ms (median of %d), heap %.1f KiB\n",
+          r.name.c_str(), static_cast<double>(r.figure_file_bytes) / 1024.0, r.joints, r.vertices,
+          r.ms_median, config.repeats, static_cast<double>(r.heap_bytes) / 1024.0);
   }
   return 0;
 }

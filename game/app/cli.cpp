@@ -37,7 +37,8 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
   bench->require_subcommand(1);
 
   RuntimeBenchOptions* r = &all.runtime;
-  auto* rt = bench->add_subcommand("runtime", "cost of one avatar-frame of the runtime and allocations per frame");
+  auto* rt =
+      bench->add_subcommand("runtime", "cost of one avatar-frame of the runtime and allocations per frame");
   rt->add_option("--avatars", r->avatars, "avatars")->check(CLI::Range(1, 1000000));
   rt->add_flag("--json", r->json, "one JSON line");
   rt->add_option("--min-time", r->min_time_s, "seconds to run at least")->check(CLI::PositiveNumber);
@@ -62,7 +63,8 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
   pk->callback([k, &code] { code = run_packs_bench(*k); });
 
   SimBenchOptions* m = &all.sim;
-  auto* sm = bench->add_subcommand("sim", "sim tick cost, the Lua rules' share, and fast-forward replay time");
+  auto* sm =
+      bench->add_subcommand("sim", "sim tick cost, the Lua rules' share, and fast-forward replay time");
   sm->add_option("--scenario", m->scenario, "free_play, pointing or lesson:<name>");
   sm->add_option("--participants", m->participants, "participants (bots)")->check(CLI::Range(1, 64));
   sm->add_option("--seconds", m->seconds, "seconds of game to record and replay (3600: one hour)")
@@ -91,18 +93,22 @@ void add_pack(CLI::App& app, int& code, AllOptions& all) {
   pack->require_subcommand(1);
   PackCheckOptions* o = &all.pack_check;
   auto* check = pack->add_subcommand(
-      "check", "validate a pack folder (every problem with its place) or a bare .glb/.vrm/.gltf (its bone mapping)");
+      "check",
+      "validate a pack folder (every problem with its place) or a bare .glb/.vrm/.gltf (its bone mapping)");
   check->add_option("path", o->path, "pack folder or figure file")->required()->check(CLI::ExistingPath);
   check->callback([o, &code] { code = run_pack_check(*o); });
 }
 
 void add_render(CLI::App& app, int& code, AllOptions& all) {
   RenderOptions* o = &all.render;
-  auto* c = app.add_subcommand("render", "draw a scene to a PNG (offscreen) or a window; headless: xvfb-run -a");
+  auto* c =
+      app.add_subcommand("render", "draw a scene to a PNG (offscreen) or a window; headless: xvfb-run -a");
   c->add_option("--scene", o->scene, "stage or classroom")->check(CLI::IsMember({"stage", "classroom"}));
-  c->add_option("--avatars", o->packs, "packs cycled over the avatars, e.g. human,robot,fish")->delimiter(',');
+  c->add_option("--avatars", o->packs, "packs cycled over the avatars, e.g. human,robot,fish")
+      ->delimiter(',');
   c->add_option("--count", o->count, "avatars (default: one per pack named)")->check(CLI::Range(1, 64));
-  c->add_option("--action,--pose", o->action, "neutral, pointing, hands_up, head_turn, ... (aimed at the next one)");
+  c->add_option("--action,--pose", o->action,
+                "neutral, pointing, hands_up, head_turn, ... (aimed at the next one)");
   c->add_option("--ticks", o->ticks, "how far into the action, in sim ticks")->check(CLI::NonNegativeNumber);
   c->add_option("--view", o->view, "overview or participant:N");
   c->add_option("--size", o->size, "WxH, e.g. 1280x720");
@@ -116,16 +122,21 @@ void add_render(CLI::App& app, int& code, AllOptions& all) {
 
 void add_play(CLI::App& app, int& code, AllOptions& all) {
   PlayOptions* o = &all.play;
-  auto* c = app.add_subcommand("play", "play a local game: you and bots (headless: bots only, with a transcript)");
+  auto* c =
+      app.add_subcommand("play", "play a local game: you and bots (headless: bots only, with a transcript)");
   c->add_flag("--headless", o->headless, "no window: bots play every seat and the transcript is printed");
-  c->add_option("--scenario", o->scenario, "pointing, free_play, or lesson:<name> (scripts/lessons/<name>.lua)");
+  c->add_option("--scenario", o->scenario,
+                "pointing, free_play, or lesson:<name> (scripts/lessons/<name>.lua)");
   c->add_option("--players", o->players, "seats in the game")->check(CLI::Range(1, 64));
-  c->add_option("--bots", o->bots, "how many seats bots take (default: all but yours)")->check(CLI::Range(0, 64));
+  c->add_option("--bots", o->bots, "how many seats bots take (default: all but yours)")
+      ->check(CLI::Range(0, 64));
   c->add_option("--seed", o->seed, "seed of the room (same seed, same game)");
-  c->add_option("--bot-errors", o->bot_error_per_mille, "bot mistakes per 1000 prompts")->check(CLI::Range(0, 1000));
+  c->add_option("--bot-errors", o->bot_error_per_mille, "bot mistakes per 1000 prompts")
+      ->check(CLI::Range(0, 1000));
   c->add_option("--bot-reaction", o->bot_reaction_ticks, "bot reaction time in ticks (30 per second)")
       ->check(CLI::Range(0, 600));
-  c->add_option("--max-seconds", o->max_seconds, "stop the game after this long")->check(CLI::Range(1, 36000));
+  c->add_option("--max-seconds", o->max_seconds, "stop the game after this long")
+      ->check(CLI::Range(1, 36000));
   c->add_option("--avatars", o->packs, "packs the participants declare, cycled")->delimiter(',');
   c->add_option("--show-as", o->show_as, "show everyone as this pack at this site");
   c->add_flag("--checksums", o->checksums, "print the sim checksum every second");

@@ -110,8 +110,10 @@ int run_demo(const DemoOptions& o) {
   const int avatars = o.avatars;
   const int seconds = o.seconds;
   const unsigned long seed = static_cast<unsigned long>(o.seed);
-  const std::string behavior_path = o.behavior_path.empty() ? asset_dir() + "/behavior/default.json" : o.behavior_path;
-  const std::string motion_path = o.motion_path.empty() ? asset_dir() + "/motion/humanoid.json" : o.motion_path;
+  const std::string behavior_path =
+      o.behavior_path.empty() ? asset_dir() + "/behavior/default.json" : o.behavior_path;
+  const std::string motion_path =
+      o.motion_path.empty() ? asset_dir() + "/motion/humanoid.json" : o.motion_path;
 
   auto behavior = behavior::load_behavior_model(behavior_path);
   if (!behavior) {

@@ -11,7 +11,6 @@
 
 namespace rhp::app {
 
-
 int run_play_headless(const PlayOptions& o, const SiteModels& models) {
   auto session = PlaySession::create(o, models, -1);
   if (!session.ok()) {
@@ -32,9 +31,12 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
                   static_cast<unsigned long long>(s.sim().checksum()));
   }
   const bool script_failed = s.sim().result().rfind("stopped by a script error", 0) == 0;
-  if (!s.sim().finished()) std::printf("result: not finished after %d s\n", o.max_seconds);
-  else std::printf("result: %s\n", s.sim().result().c_str());
-  std::printf("ticks: %d, checksum: %016llx\n", s.sim().tick(), static_cast<unsigned long long>(s.sim().checksum()));
+  if (!s.sim().finished())
+    std::printf("result: not finished after %d s\n", o.max_seconds);
+  else
+    std::printf("result: %s\n", s.sim().result().c_str());
+  std::printf("ticks: %d, checksum: %016llx\n", s.sim().tick(),
+              static_cast<unsigned long long>(s.sim().checksum()));
   return script_failed ? 1 : 0;
 }
 

@@ -53,7 +53,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     std::fprintf(stderr, "rhp play: %s\n", library.error().message.c_str());
     return 1;
   }
-  for (const auto& refused : library.value().refused()) std::fprintf(stderr, "rhp play: pack refused: %s\n", refused.c_str());
+  for (const auto& refused : library.value().refused())
+    std::fprintf(stderr, "rhp play: pack refused: %s\n", refused.c_str());
   const int local = o.bots >= o.players ? -1 : 0;
   auto session = PlaySession::create(o, models, local);
   if (!session.ok()) {
@@ -70,7 +71,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     return 1;
   }
   SceneSpec spec;
-  spec.scene = o.scenario.rfind("lesson:", 0) == 0 ? game::render::SceneKind::classroom : game::render::SceneKind::stage;
+  spec.scene = o.scenario.rfind("lesson:", 0) == 0 ? game::render::SceneKind::classroom
+                                                   : game::render::SceneKind::stage;
   spec.packs.clear();
   for (const auto& p : sim.setup_participants()) {
     spec.packs.push_back(p.pack);
@@ -108,7 +110,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     const glm::vec3 head(scene.value()->placements()[p] * glm::vec4(0.0f, 1.5f, 0.0f, 1.0f));
     if (auto px = game::render::to_pixels(camera, w, h, head))
       aims.push_back({static_cast<rhp::symbol::ParticipantId>(p),
-                      glm::degrees(std::atan2(-(px->y - static_cast<float>(h) * 0.5f), px->x - static_cast<float>(w) * 0.5f))});
+                      glm::degrees(std::atan2(-(px->y - static_cast<float>(h) * 0.5f),
+                                              px->x - static_cast<float>(w) * 0.5f))});
   }
   mapper.value().set_aim_targets(aims);
   auto input = game::ui::GlfwInput::create(std::move(mapper).value());
@@ -117,7 +120,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     return 1;
   }
 
-  std::printf("rhp play: %s in a window, %zu participants (%s), seed %llu\n", sim.scenario_info().name.c_str(), n,
+  std::printf("rhp play: %s in a window, %zu participants (%s), seed %llu\n",
+              sim.scenario_info().name.c_str(), n,
               local >= 0 ? "you are P1, bots play the rest" : "bots play every seat",
               static_cast<unsigned long long>(o.seed));
   s.print_tick(stdout);
@@ -143,7 +147,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     symbols.clear();
     input.value().poll(symbols);
     if (local >= 0)
-      for (const auto& sym : symbols) local_commands.push_back({static_cast<rhp::symbol::ParticipantId>(local), sym});
+      for (const auto& sym : symbols)
+        local_commands.push_back({static_cast<rhp::symbol::ParticipantId>(local), sym});
 
     while (accumulator >= kTick) {
       accumulator -= kTick;
@@ -164,8 +169,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
       if (sim.finished() && finished_at < 0) finished_at = sim.tick();
     }
     // Five seconds after the end (or at the time limit) the window closes itself.
-    const bool last_frame =
-        (finished_at >= 0 && sim.tick() - finished_at > 5 * game::sim::kTicksPerSecond) || sim.tick() >= last_tick;
+    const bool last_frame = (finished_at >= 0 && sim.tick() - finished_at > 5 * game::sim::kTicksPerSecond) ||
+                            sim.tick() >= last_tick;
 
     scene.value()->set_screen_text(sim.screen_text());
     scene.value()->update(sim.tick() + accumulator / kTick);
@@ -176,9 +181,10 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     model.title = sim.scenario_info().name;
     for (std::size_t p = 0; p < n; ++p) {
       const int who = static_cast<int>(p);
-      if (!sim.prompt_of(who).empty() && model.turn.empty()) model.turn = sim.participants()[p].name + "'s turn";
-      model.participants.push_back({sim.participants()[p].name, sim.setup_participants()[p].pack, last_action[p],
-                                    static_cast<int>(sim.score(who)), who == local, false});
+      if (!sim.prompt_of(who).empty() && model.turn.empty())
+        model.turn = sim.participants()[p].name + "'s turn";
+      model.participants.push_back({sim.participants()[p].name, sim.setup_participants()[p].pack,
+                                    last_action[p], static_cast<int>(sim.score(who)), who == local, false});
     }
     if (local >= 0) model.prompt = sim.prompt_of(local);
     model.script_line = last_line(sim.screen_text());

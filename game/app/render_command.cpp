@@ -40,7 +40,8 @@ struct RenderArgs {
 
 // The command line's options as a scene; false on a bad value (message printed).
 bool to_render_args(const RenderOptions& o, RenderArgs& out) {
-  out.spec.scene = o.scene == "classroom" ? game::render::SceneKind::classroom : game::render::SceneKind::stage;
+  out.spec.scene =
+      o.scene == "classroom" ? game::render::SceneKind::classroom : game::render::SceneKind::stage;
   out.spec.packs = o.packs;
   out.spec.count = static_cast<std::size_t>(o.count);
   out.spec.action = o.action;
@@ -101,9 +102,14 @@ Expected<std::unique_ptr<Session>> open_session(const RenderArgs& r, bool visibl
   if (!models.ok()) return models.error();
   auto library = load_pack_library(models.value());
   if (!library.ok()) return library.error();
-  std::unique_ptr<Session> s(new Session{std::move(context).value(), std::move(models).value(),
-                                         std::move(library).value(), nullptr, nullptr, {}});
-  for (const auto& refused : s->library.refused()) std::fprintf(stderr, "rhp render: pack refused: %s\n", refused.c_str());
+  std::unique_ptr<Session> s(new Session{std::move(context).value(),
+                                         std::move(models).value(),
+                                         std::move(library).value(),
+                                         nullptr,
+                                         nullptr,
+                                         {}});
+  for (const auto& refused : s->library.refused())
+    std::fprintf(stderr, "rhp render: pack refused: %s\n", refused.c_str());
   auto renderer = game::render::Renderer::create();
   if (!renderer.ok()) return renderer.error();
   s->renderer = std::make_unique<game::render::Renderer>(std::move(renderer).value());
@@ -153,8 +159,8 @@ int run_render(const RenderOptions& o) {
     return 1;
   }
   std::printf("rhp render: %s, %zu avatars, %dx%d on %s -> %s\n",
-              r.spec.scene == game::render::SceneKind::classroom ? "classroom" : "stage", s.scene->size(), r.width,
-              r.height, s.context.gl_renderer().c_str(), r.screenshot.c_str());
+              r.spec.scene == game::render::SceneKind::classroom ? "classroom" : "stage", s.scene->size(),
+              r.width, r.height, s.context.gl_renderer().c_str(), r.screenshot.c_str());
   return 0;
 }
 
@@ -175,7 +181,8 @@ int run_render_bench(const RenderOptions& o) {
       // Avatars keep moving (new palettes every frame), as in a game.
       s.scene->update(tick);
       tick += 1.0;
-      if (auto st = s.renderer->draw(s.context, s.scene->frame(s.camera)); !st.ok()) error = st.error().message;
+      if (auto st = s.renderer->draw(s.context, s.scene->frame(s.camera)); !st.ok())
+        error = st.error().message;
       game::render::finish();
     }
     frames = static_cast<std::int64_t>(state.iterations());
@@ -191,14 +198,16 @@ int run_render_bench(const RenderOptions& o) {
   const double fps = static_cast<double>(frames) / seconds;
   const char* scene = r.spec.scene == game::render::SceneKind::classroom ? "classroom" : "stage";
   if (r.json)
-    std::printf("{\"benchmark\":\"render\",\"scene\":\"%s\",\"avatars\":%zu,\"width\":%d,\"height\":%d,"
-                "\"frames\":%lld,\"fps\":%.2f,\"ms_per_frame\":%.3f,\"renderer\":\"%s\"}\n",
-                scene, s.scene->size(), r.width, r.height, static_cast<long long>(frames), fps, 1000.0 / fps,
-                s.context.gl_renderer().c_str());
+    std::printf(
+        "{\"benchmark\":\"render\",\"scene\":\"%s\",\"avatars\":%zu,\"width\":%d,\"height\":%d,"
+        "\"frames\":%lld,\"fps\":%.2f,\"ms_per_frame\":%.3f,\"renderer\":\"%s\"}\n",
+        scene, s.scene->size(), r.width, r.height, static_cast<long long>(frames), fps, 1000.0 / fps,
+        s.context.gl_renderer().c_str());
   else
-    std::printf("render: %s, %zu avatars, %dx%d on %s: %.1f frames per second (%.2f ms per frame, %lld frames)\n",
-                scene, s.scene->size(), r.width, r.height, s.context.gl_renderer().c_str(), fps, 1000.0 / fps,
-                static_cast<long long>(frames));
+    std::printf(
+        "render: %s, %zu avatars, %dx%d on %s: %.1f frames per second (%.2f ms per frame, %lld frames)\n",
+        scene, s.scene->size(), r.width, r.height, s.context.gl_renderer().c_str(), fps, 1000.0 / fps,
+        static_cast<long long>(frames));
   return 0;
 }
 

@@ -22,10 +22,10 @@ struct SceneSpec {
   game::render::SceneKind scene = game::render::SceneKind::stage;
   std::vector<std::string> packs = {"human", "robot", "fish"};  // cycled over the avatars
   std::size_t count = 0;                                        // 0: one per pack named
-  std::string site_override;   // show everyone as this pack
-  std::string action;          // "" or "neutral": the neutral posture
-  double ticks = 30.0;         // how far into the action (sim ticks at 30 Hz)
-  std::string screen_text;     // the classroom board
+  std::string site_override;                                    // show everyone as this pack
+  std::string action;                                           // "" or "neutral": the neutral posture
+  double ticks = 30.0;      // how far into the action (sim ticks at 30 Hz)
+  std::string screen_text;  // the classroom board
   bool name_tags = true;
   std::vector<std::string> names;  // name tags; empty: P1.. or the classroom cast
 };
@@ -34,7 +34,7 @@ class RenderScene {
  public:
   // Needs a current render Context. Errors name the pack or the action.
   static Expected<std::unique_ptr<RenderScene>> create(const SceneSpec& spec, const SiteModels& models,
-                                                        const game::present::PackLibrary& library);
+                                                       const game::present::PackLibrary& library);
 
   // Hands avatar `i` a planner event of the sim (presentation of a game).
   void apply(std::size_t i, const behavior::ActionEvent& event, std::span<const Fixed> mental = {});

@@ -111,18 +111,21 @@ int run_sim_bench(const SimBenchOptions& o) {
   const double lua_us = std::max(0.0, us_tick - us_bare);
   const double game_seconds = n / game::sim::kTicksPerSecond;
   if (o.json) {
-    std::printf("{\"benchmark\":\"sim\",\"scenario\":\"%s\",\"participants\":%d,\"ticks\":%zu,\"commands\":%zu,"
-                "\"us_per_tick\":%.3f,\"us_per_tick_without_rules\":%.3f,\"lua_us_per_tick\":%.3f,"
-                "\"lua_instructions_per_tick\":%.1f,\"replay_seconds\":%.4f,\"game_seconds\":%.1f,"
-                "\"checksum\":\"%016llx\"}\n",
-                o.scenario.c_str(), o.participants, log.size(), commands, us_tick, us_bare, lua_us,
-                static_cast<double>(last.instructions) / n, median(full), game_seconds,
-                static_cast<unsigned long long>(last.checksum));
+    std::printf(
+        "{\"benchmark\":\"sim\",\"scenario\":\"%s\",\"participants\":%d,\"ticks\":%zu,\"commands\":%zu,"
+        "\"us_per_tick\":%.3f,\"us_per_tick_without_rules\":%.3f,\"lua_us_per_tick\":%.3f,"
+        "\"lua_instructions_per_tick\":%.1f,\"replay_seconds\":%.4f,\"game_seconds\":%.1f,"
+        "\"checksum\":\"%016llx\"}\n",
+        o.scenario.c_str(), o.participants, log.size(), commands, us_tick, us_bare, lua_us,
+        static_cast<double>(last.instructions) / n, median(full), game_seconds,
+        static_cast<unsigned long long>(last.checksum));
   } else {
     std::printf("sim: %s, %d participants, %zu ticks (%.0f s of game), %zu commands, median of %d replays\n",
                 o.scenario.c_str(), o.participants, log.size(), game_seconds, commands, std::max(1, o.runs));
-    std::printf("  %.2f us per tick (%.2f us without the scenario's rules: Lua %.2f us, %.0f instructions per tick)\n",
-                us_tick, us_bare, lua_us, static_cast<double>(last.instructions) / n);
+    std::printf(
+        "  %.2f us per tick (%.2f us without the scenario's rules: Lua %.2f us, %.0f instructions per "
+        "tick)\n",
+        us_tick, us_bare, lua_us, static_cast<double>(last.instructions) / n);
     std::printf("  fast-forward from the start: %.3f s for %.0f s of game (%.0fx real time)\n", median(full),
                 game_seconds, game_seconds / median(full));
   }

@@ -65,15 +65,16 @@ void Bot::plan(const sim::Sim& sim, const std::string& prompt) {
     return k >= me ? k + 1 : k;
   };
   // Is this prompt's answer one of the mistakes?
-  const bool mistake = config_.error_per_mille > 0 &&
-                       static_cast<int>(rng_.below(1000)) < config_.error_per_mille;
+  const bool mistake =
+      config_.error_per_mille > 0 && static_cast<int>(rng_.below(1000)) < config_.error_per_mille;
   const int kind = mistake ? static_cast<int>(rng_.below(4)) : -1;  // 0 word, 1 self, 2 action, 3 slow
   if (kind == 3) {
     last_plan_ = "hesitates (too slow)";
     return;
   }
-  std::int32_t at = sim.tick() + config_.reaction_ticks +
-                    static_cast<std::int32_t>(rng_.below(static_cast<std::uint32_t>(config_.jitter_ticks + 1)));
+  std::int32_t at =
+      sim.tick() + config_.reaction_ticks +
+      static_cast<std::int32_t>(rng_.below(static_cast<std::uint32_t>(config_.jitter_ticks + 1)));
   std::ostringstream said;
   for (const std::string& item : split_words(prompt)) {
     const auto [verb, arg] = verb_of(item);
@@ -110,7 +111,8 @@ void Bot::plan(const sim::Sim& sim, const std::string& prompt) {
       schedule(at, Symbol::raise_hand(side), true);
       said << " raise_hand";
     } else if (verb == "head_turn") {
-      schedule(at, Symbol::head_turn_to(static_cast<rhp::symbol::ParticipantId>(std::atoi(arg.c_str()))), true);
+      schedule(at, Symbol::head_turn_to(static_cast<rhp::symbol::ParticipantId>(std::atoi(arg.c_str()))),
+               true);
       said << " head_turn P" << std::atoi(arg.c_str()) + 1;
     }
     // Gestures follow one another a few ticks apart, as a person's would.

@@ -17,10 +17,10 @@
 namespace game::bots {
 
 struct BotConfig {
-  int reaction_ticks = 24;     // 0.8 s at 30 Hz before the first gesture
-  int jitter_ticks = 12;       // plus up to this much at random
-  int error_per_mille = 0;     // chance of a mistake per prompt, in 1/1000
-  int hold_ticks = 30;         // how long a gesture is held before its release
+  int reaction_ticks = 24;  // 0.8 s at 30 Hz before the first gesture
+  int jitter_ticks = 12;    // plus up to this much at random
+  int error_per_mille = 0;  // chance of a mistake per prompt, in 1/1000
+  int hold_ticks = 30;      // how long a gesture is held before its release
   std::uint64_t seed = 1;
 };
 

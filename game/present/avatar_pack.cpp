@@ -81,7 +81,9 @@ void read_bones(Reader& r, const Json& doc, PackManifest& out) {
 }
 
 std::string size_text(std::size_t bytes) {
-  if (bytes >= (1u << 20)) return std::to_string(bytes >> 20) + "." + std::to_string((bytes % (1u << 20)) * 10 / (1u << 20)) + " MiB";
+  if (bytes >= (1u << 20))
+    return std::to_string(bytes >> 20) + "." + std::to_string((bytes % (1u << 20)) * 10 / (1u << 20)) +
+           " MiB";
   return std::to_string((bytes + 1023) / 1024) + " KiB";
 }
 
@@ -103,8 +105,8 @@ void load_figure_into(const std::string& path, FigureKind kind,
   for (const auto& m : f.rigid_meshes()) vertices += m.positions.size();
   report.notes.push_back(path + ": " + std::to_string(f.joints().size()) + " joints, " +
                          std::to_string(f.skinned_meshes().size()) + " skinned and " +
-                         std::to_string(f.rigid_meshes().size()) + " rigid meshes, " + std::to_string(vertices) +
-                         " vertices, " + size_text(pack.figure_bytes));
+                         std::to_string(f.rigid_meshes().size()) + " rigid meshes, " +
+                         std::to_string(vertices) + " vertices, " + size_text(pack.figure_bytes));
 
   auto map = bones.empty() ? rhp::figure::map_humanoid(f) : rhp::figure::map_from_names(f, bones);
   if (!map.ok()) {
@@ -116,18 +118,19 @@ void load_figure_into(const std::string& path, FigureKind kind,
   for (int b = 0; b < rhp::body::kBoneCount; ++b) {
     const std::int32_t j = map.value().joint[static_cast<std::size_t>(b)];
     if (j == rhp::figure::kNone) continue;
-    mapped += (mapped.empty() ? "" : ", ") + std::string(rhp::body::vrm_name(static_cast<rhp::body::Bone>(b))) +
-              "=" + f.joints()[static_cast<std::size_t>(j)].name;
+    mapped += (mapped.empty() ? "" : ", ") +
+              std::string(rhp::body::vrm_name(static_cast<rhp::body::Bone>(b))) + "=" +
+              f.joints()[static_cast<std::size_t>(j)].name;
     ++mapped_count;
   }
   report.notes.push_back(path + ": humanoid bones from " + map.value().source + ": " +
                          std::to_string(mapped_count) + " mapped: " + mapped);
   if (kind == FigureKind::humanoid && !map.value().complete())
-    report.problems.push_back(path + ": required humanoid bones not mapped: " +
-                              rhp::figure::missing_names(map.value()));
+    report.problems.push_back(
+        path + ": required humanoid bones not mapped: " + rhp::figure::missing_names(map.value()));
   else if (!map.value().complete())
-    report.notes.push_back(path + ": a creature; humanoid bones it does not have: " +
-                           rhp::figure::missing_names(map.value()));
+    report.notes.push_back(
+        path + ": a creature; humanoid bones it does not have: " + rhp::figure::missing_names(map.value()));
 
   pack.retarget.align_limbs_to_t_pose = kind == FigureKind::humanoid;
   auto retargeter = rhp::figure::Retargeter::create(f, map.value(), pack.retarget);
@@ -159,8 +162,9 @@ std::vector<std::string> parse_manifest(std::string_view text, std::string_view 
     }
   }
   check_member(source, problems, [&](Reader& r) {
-    return r.only_keys(doc, "", {"format", "version", "name", "kind", "figure", "motion_model", "bones", "licence",
-                                 "author", "display_colour"});
+    return r.only_keys(doc, "",
+                       {"format", "version", "name", "kind", "figure", "motion_model", "bones", "licence",
+                        "author", "display_colour"});
   });
   check_member(source, problems, [&](Reader& r) {
     if (!r.string_member(doc, "name", "", out.name, kRequired)) return false;
@@ -172,9 +176,12 @@ std::vector<std::string> parse_manifest(std::string_view text, std::string_view 
   check_member(source, problems, [&](Reader& r) {
     std::string kind = "humanoid";
     if (!r.string_member(doc, "kind", "", kind, kOptional)) return false;
-    if (kind == "humanoid") out.kind = FigureKind::humanoid;
-    else if (kind == "creature") out.kind = FigureKind::creature;
-    else return r.error_at("/kind", "must be \"humanoid\" or \"creature\", not \"" + kind + "\"");
+    if (kind == "humanoid")
+      out.kind = FigureKind::humanoid;
+    else if (kind == "creature")
+      out.kind = FigureKind::creature;
+    else
+      return r.error_at("/kind", "must be \"humanoid\" or \"creature\", not \"" + kind + "\"");
     return true;
   });
   for (auto [key, field] : {std::pair<const char*, std::string*>{"figure", &out.figure},
@@ -199,7 +206,8 @@ std::vector<std::string> parse_manifest(std::string_view text, std::string_view 
   check_member(source, problems, [&](Reader& r) {
     if (!r.string_member(doc, "licence", "", out.licence, kRequired)) return false;
     if (out.licence.empty() || out.licence.size() > kMaxTextLength)
-      return r.error_at("/licence", "must name the licence (an SPDX id such as \"CC-BY-4.0\"), at most 256 characters");
+      return r.error_at("/licence",
+                        "must name the licence (an SPDX id such as \"CC-BY-4.0\"), at most 256 characters");
     return true;
   });
   check_member(source, problems, [&](Reader& r) {
@@ -225,7 +233,8 @@ PackReport check_pack(const std::string& folder, const PackContext& context) {
   PackReport report;
   const std::string manifest_path = (fs::path(folder) / "avatar.json").string();
   std::string text;
-  if (auto read = rhp::json::read_file(manifest_path, kMaxManifestBytes, "an avatar manifest", text); !read.ok()) {
+  if (auto read = rhp::json::read_file(manifest_path, kMaxManifestBytes, "an avatar manifest", text);
+      !read.ok()) {
     report.problems.push_back(read.error().message);
     return report;
   }
@@ -236,8 +245,8 @@ PackReport check_pack(const std::string& folder, const PackContext& context) {
   const PackManifest& m = pack.manifest;
   const std::string dir_name = fs::path(folder).filename().string();
   if (!dir_name.empty() && dir_name != m.name)
-    report.notes.push_back(manifest_path + ": the pack is named \"" + m.name + "\" in a folder named \"" + dir_name +
-                           "\"; it is known by its manifest name");
+    report.notes.push_back(manifest_path + ": the pack is named \"" + m.name + "\" in a folder named \"" +
+                           dir_name + "\"; it is known by its manifest name");
 
   load_figure_into((fs::path(folder) / m.figure).string(), m.kind, m.bones, report, pack);
 
@@ -245,7 +254,8 @@ PackReport check_pack(const std::string& folder, const PackContext& context) {
     if (context.behavior == nullptr) {
       report.problems.push_back(manifest_path + ": cannot check the motion model without a behavior model");
     } else {
-      auto motion = rhp::motion::load_motion_model((fs::path(folder) / m.motion_model).string(), *context.behavior);
+      auto motion =
+          rhp::motion::load_motion_model((fs::path(folder) / m.motion_model).string(), *context.behavior);
       if (motion.ok())
         pack.motion = std::make_shared<const rhp::motion::MotionModel>(std::move(motion).value());
       else

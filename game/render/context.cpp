@@ -4,7 +4,6 @@
 // epoxy's header must come first: GLFW then leaves GL declarations to it.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-
 #include <dlfcn.h>
 #include <link.h>
 

@@ -1,10 +1,9 @@
 #include "game/sim/scenario.h"
 
-#include <lua.hpp>
-
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <lua.hpp>
 #include <set>
 #include <variant>
 
@@ -23,7 +22,7 @@ constexpr int kHookStep = 1000;  // instructions between budget checks
 constexpr std::size_t kMaxStateDepth = 32;
 constexpr std::uint32_t kMaxStateEntries = 1u << 16;  // per table
 constexpr std::uint32_t kMaxStateString = 1u << 20;
-constexpr std::size_t kMaxText = 4096;                // text the engine takes from a script
+constexpr std::size_t kMaxText = 4096;  // text the engine takes from a script
 
 enum Tag : std::uint8_t { kFalse = 1, kTrue = 2, kInteger = 3, kFloat = 4, kString = 5, kTable = 6 };
 
@@ -52,8 +51,8 @@ void count_hook(lua_State* L, lua_Debug*) {
   std::string where;
   if (lua_getstack(L, 0, &ar) && lua_getinfo(L, "Sl", &ar) && ar.currentline > 0)
     where = std::string(ar.short_src) + ":" + std::to_string(ar.currentline) + ": ";
-  lua_pushfstring(L, "%sstopped: over the budget of %d instructions in one call (a runaway loop?)", where.c_str(),
-                  static_cast<int>(a.instruction_limit));
+  lua_pushfstring(L, "%sstopped: over the budget of %d instructions in one call (a runaway loop?)",
+                  where.c_str(), static_cast<int>(a.instruction_limit));
   lua_error(L);
 }
 
@@ -315,8 +314,8 @@ void open_sandbox(lua_State* L, ScenarioEngine& engine) {
   lua_pop(L, 5);
   for (const char* g : {"dofile", "loadfile", "load", "require", "collectgarbage", "next", "print"})
     remove_global(L, g);
-  remove_field(L, LUA_STRLIBNAME, "dump");          // binary chunks
-  remove_field(L, LUA_MATHLIBNAME, "random");       // rhp.random is the sim's generator
+  remove_field(L, LUA_STRLIBNAME, "dump");     // binary chunks
+  remove_field(L, LUA_MATHLIBNAME, "random");  // rhp.random is the sim's generator
   remove_field(L, LUA_MATHLIBNAME, "randomseed");
   lua_pushcfunction(L, sorted_pairs);
   lua_setglobal(L, "pairs");
@@ -378,7 +377,8 @@ rhp::Status write_value(lua_State* L, int index, rhp::BinaryWriter& w, const std
     case LUA_TTABLE: {
       if (depth >= kMaxStateDepth) return rhp::fail(path + ": nested deeper than 32 tables");
       const void* id = lua_topointer(L, index);
-      if (!open.insert(id).second) return rhp::fail(path + ": the same table appears twice (shared or cyclic)");
+      if (!open.insert(id).second)
+        return rhp::fail(path + ": the same table appears twice (shared or cyclic)");
       if (lua_getmetatable(L, index)) {
         lua_pop(L, 1);
         return rhp::fail(path + ": a table with a metatable (state must be plain data)");
@@ -454,7 +454,8 @@ bool read_value(lua_State* L, rhp::BinaryReader& r, std::size_t depth) {
           return false;
         }
         const int kt = lua_type(L, -1);
-        if (kt == LUA_TTABLE || (kt == LUA_TNUMBER && !lua_isinteger(L, -1) && lua_tonumber(L, -1) != lua_tonumber(L, -1))) {
+        if (kt == LUA_TTABLE ||
+            (kt == LUA_TNUMBER && !lua_isinteger(L, -1) && lua_tonumber(L, -1) != lua_tonumber(L, -1))) {
           lua_pop(L, 2);
           r.fail("a state key that is a table or NaN");
           return false;
@@ -475,8 +476,9 @@ bool read_value(lua_State* L, rhp::BinaryReader& r, std::size_t depth) {
 
 }  // namespace
 
-rhp::Expected<std::unique_ptr<Scenario>> Scenario::load(std::string_view source, const std::string& chunk_name,
-                                                        ScenarioEngine& engine, ScriptLimits limits) {
+rhp::Expected<std::unique_ptr<Scenario>> Scenario::load(std::string_view source,
+                                                        const std::string& chunk_name, ScenarioEngine& engine,
+                                                        ScriptLimits limits) {
   std::unique_ptr<Scenario> s(new Scenario());
   s->chunk_name_ = chunk_name;
   s->engine_ = &engine;
@@ -508,7 +510,8 @@ rhp::Expected<std::unique_ptr<Scenario>> Scenario::load(std::string_view source,
     const int t = lua_getfield(L, scenario, key);
     if (t == LUA_TSTRING) out = lua_tostring(L, -1);
     lua_pop(L, 1);
-    if (t != LUA_TSTRING && t != LUA_TNIL) return rhp::fail(chunk_name + ": scenario." + key + " must be a string");
+    if (t != LUA_TSTRING && t != LUA_TNIL)
+      return rhp::fail(chunk_name + ": scenario." + key + " must be a string");
     return {};
   };
   if (auto st = string_field("name", s->info_.name); !st.ok()) return st.error();
@@ -588,8 +591,9 @@ rhp::Status Scenario::call(const char* handler, int nargs) {
   last_instructions_ = alloc_->instructions;
   std::string message = rc == LUA_OK ? "" : (lua_tostring(L, -1) ? lua_tostring(L, -1) : "error");
   lua_settop(L, 0);
-  if (rc == LUA_ERRMEM) return rhp::fail(chunk_name_ + ": stopped: over the memory limit of " +
-                                         std::to_string(limits_.memory_bytes >> 20) + " MiB in " + handler);
+  if (rc == LUA_ERRMEM)
+    return rhp::fail(chunk_name_ + ": stopped: over the memory limit of " +
+                     std::to_string(limits_.memory_bytes >> 20) + " MiB in " + handler);
   if (rc != LUA_OK) return rhp::fail(message + " (in " + handler + ")");
   return {};
 }

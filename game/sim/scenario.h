@@ -39,17 +39,18 @@ class ScenarioEngine {
   virtual ~ScenarioEngine() = default;
   virtual std::int32_t tick() const = 0;
   virtual const std::vector<ParticipantInfo>& participants() const = 0;
-  virtual void show(std::string_view text) = 0;                   // the classroom screen / stage banner
-  virtual void bubble(int who, std::string_view text) = 0;        // a speech bubble
-  virtual void feedback(int who, std::string_view text) = 0;      // who < 0: everyone
+  virtual void show(std::string_view text) = 0;               // the classroom screen / stage banner
+  virtual void bubble(int who, std::string_view text) = 0;    // a speech bubble
+  virtual void feedback(int who, std::string_view text) = 0;  // who < 0: everyone
   virtual void add_score(int who, std::int64_t delta) = 0;
   virtual std::int64_t score(int who) const = 0;
   virtual void set_timer(std::string_view name, std::int32_t ticks) = 0;
   virtual void cancel_timer(std::string_view name) = 0;
-  virtual void prompt(int who, std::string_view expectation) = 0;  // what is expected next, for bots and the HUD
+  virtual void prompt(int who,
+                      std::string_view expectation) = 0;  // what is expected next, for bots and the HUD
   virtual void finish(std::string_view result) = 0;
   virtual void log(std::string_view text) = 0;
-  virtual std::uint32_t random_below(std::uint32_t bound) = 0;      // the sim's generator
+  virtual std::uint32_t random_below(std::uint32_t bound) = 0;  // the sim's generator
 };
 
 // What the script declares about itself (read once at load).
@@ -58,7 +59,7 @@ struct ScenarioInfo {
   std::vector<std::string> words;  // say(token): token i is words[i]
   int min_players = 1;
   int max_players = rhp::symbol::kMaxParticipants;
-  bool end_on_error = true;  // false: a handler error is reported and the game goes on
+  bool end_on_error = true;    // false: a handler error is reported and the game goes on
   std::string transfer_rules;  // situation name in the transfer rules file ("" = default)
 };
 
@@ -110,7 +111,6 @@ class Scenario {
   int scenario_ref_ = 0;  // registry refs
   int game_ref_ = 0;
   std::uint64_t last_instructions_ = 0;
-
 };
 
 }  // namespace game::sim

@@ -30,15 +30,24 @@ std::string read_string(rhp::BinaryReader& r, std::string_view what) {
 
 std::string_view kind_name(SimEvent::Kind kind) {
   switch (kind) {
-    case SimEvent::Kind::show: return "show";
-    case SimEvent::Kind::bubble: return "bubble";
-    case SimEvent::Kind::feedback: return "feedback";
-    case SimEvent::Kind::score: return "score";
-    case SimEvent::Kind::prompt: return "prompt";
-    case SimEvent::Kind::finish: return "finish";
-    case SimEvent::Kind::log: return "log";
-    case SimEvent::Kind::script_error: return "script_error";
-    case SimEvent::Kind::dropped: return "dropped";
+    case SimEvent::Kind::show:
+      return "show";
+    case SimEvent::Kind::bubble:
+      return "bubble";
+    case SimEvent::Kind::feedback:
+      return "feedback";
+    case SimEvent::Kind::score:
+      return "score";
+    case SimEvent::Kind::prompt:
+      return "prompt";
+    case SimEvent::Kind::finish:
+      return "finish";
+    case SimEvent::Kind::log:
+      return "log";
+    case SimEvent::Kind::script_error:
+      return "script_error";
+    case SimEvent::Kind::dropped:
+      return "dropped";
   }
   return "?";
 }
@@ -56,8 +65,8 @@ rhp::Expected<std::unique_ptr<Sim>> Sim::create(const SimSetup& setup) {
     const auto& p = setup.participants[i];
     sim->participant_info_.push_back({static_cast<int>(i), p.seat, p.role, p.name});
     // Each planner has its own stream, derived from the room's seed.
-    sim->planners_.push_back(
-        std::make_unique<rhp::behavior::ActionPlanner>(*setup.behavior, setup.seed * 0x9e3779b97f4a7c15ULL + i));
+    sim->planners_.push_back(std::make_unique<rhp::behavior::ActionPlanner>(
+        *setup.behavior, setup.seed * 0x9e3779b97f4a7c15ULL + i));
   }
   sim->action_events_.resize(n);
   sim->scores_.assign(n, 0);
@@ -78,7 +87,8 @@ rhp::Expected<std::unique_ptr<Sim>> Sim::create(const SimSetup& setup) {
 void Sim::emit(SimEvent::Kind kind, int who, std::string text, std::int64_t value) {
   if (events_.size() >= kMaxEventsPerTick) return;
   if (events_.size() + 1 == kMaxEventsPerTick) {
-    events_.push_back({tick_, SimEvent::Kind::log, -1, "more than 1024 events on one tick; the rest are not shown", 0});
+    events_.push_back(
+        {tick_, SimEvent::Kind::log, -1, "more than 1024 events on one tick; the rest are not shown", 0});
     return;
   }
   events_.push_back({tick_, kind, who, std::move(text), value});
@@ -87,11 +97,13 @@ void Sim::emit(SimEvent::Kind kind, int who, std::string text, std::int64_t valu
 void Sim::handle(const rhp::Status& st) {
   if (st.ok()) return;
   emit(SimEvent::Kind::script_error, -1, st.error().message);
-  if (scenario_->info().end_on_error && !finished_) finish("stopped by a script error: " + st.error().message);
+  if (scenario_->info().end_on_error && !finished_)
+    finish("stopped by a script error: " + st.error().message);
 }
 
 void Sim::advance(std::int32_t tick, std::span<const Command> commands) {
-  RHP_ASSERT(tick == tick_ + 1, "Sim::advance: tick " + std::to_string(tick) + " after " + std::to_string(tick_));
+  RHP_ASSERT(tick == tick_ + 1,
+             "Sim::advance: tick " + std::to_string(tick) + " after " + std::to_string(tick_));
   tick_ = tick;
   events_.clear();
   last_instructions_ = 0;
@@ -180,7 +192,8 @@ void Sim::set_timer(std::string_view name, std::int32_t ticks) {
     return;
   }
   if (timers_.size() >= kMaxTimers) {
-    emit(SimEvent::Kind::script_error, -1, "more than 256 timers; timer \"" + std::string(name) + "\" not set");
+    emit(SimEvent::Kind::script_error, -1,
+         "more than 256 timers; timer \"" + std::string(name) + "\" not set");
     return;
   }
   timers_.insert(it, {std::string(name), tick_ + ticks});
@@ -273,7 +286,8 @@ rhp::Status Sim::load(std::span<const std::uint8_t> bytes) {
                      std::to_string(kStateVersion));
   const std::uint64_t fingerprint = r.u64();
   if (r.ok() && fingerprint != setup_fingerprint())
-    return rhp::fail("sim state: saved for another setup (scenario, behavior model, seed or participants differ)");
+    return rhp::fail(
+        "sim state: saved for another setup (scenario, behavior model, seed or participants differ)");
   const std::int32_t tick = r.i32();
   rhp::Pcg32::State rng;
   rng.state = r.u64();

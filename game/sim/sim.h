@@ -38,9 +38,9 @@ struct ParticipantSetup {
 
 struct SimSetup {
   const rhp::behavior::BehaviorModel* behavior = nullptr;  // must outlive the sim
-  std::string scenario_source;                              // Lua text
-  std::string scenario_name;                                // e.g. "scripts/pointing_game.lua"
-  std::vector<ParticipantSetup> participants;               // ids are their indices
+  std::string scenario_source;                             // Lua text
+  std::string scenario_name;                               // e.g. "scripts/pointing_game.lua"
+  std::vector<ParticipantSetup> participants;              // ids are their indices
   std::uint64_t seed = 1;
   ScriptLimits limits;
 };
@@ -53,7 +53,17 @@ struct Command {
 
 // What a tick did, for the transcript, the HUD and presentation. Not state.
 struct SimEvent {
-  enum class Kind : std::uint8_t { show, bubble, feedback, score, prompt, finish, log, script_error, dropped };
+  enum class Kind : std::uint8_t {
+    show,
+    bubble,
+    feedback,
+    score,
+    prompt,
+    finish,
+    log,
+    script_error,
+    dropped
+  };
   std::int32_t tick = 0;
   Kind kind = Kind::log;
   int who = -1;  // -1: everyone / nobody in particular
@@ -86,7 +96,9 @@ class Sim final : private ScenarioEngine {
   const std::vector<ParticipantInfo>& participants() const override { return participant_info_; }
   const std::vector<ParticipantSetup>& setup_participants() const { return setup_.participants; }
   const ScenarioInfo& scenario_info() const { return scenario_->info(); }
-  const rhp::behavior::ActionPlanner& planner(std::size_t participant) const { return *planners_[participant]; }
+  const rhp::behavior::ActionPlanner& planner(std::size_t participant) const {
+    return *planners_[participant];
+  }
 
   // Presentation state the scenario set (also part of the saved state).
   const std::string& screen_text() const { return screen_; }

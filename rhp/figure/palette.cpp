@@ -17,7 +17,8 @@ void rest_joint_models(const Figure& figure, std::span<glm::mat4> out) {
   }
 }
 
-void skinning_palette(const Figure& figure, std::span<const glm::mat4> joint_models, std::span<glm::mat4> palette) {
+void skinning_palette(const Figure& figure, std::span<const glm::mat4> joint_models,
+                      std::span<glm::mat4> palette) {
   const auto joints = figure.joints();
   RHP_ASSERT(joint_models.size() == joints.size(), "skinning_palette: one joint model per joint");
   RHP_ASSERT(palette.size() == joints.size(), "skinning_palette: one palette entry per joint");

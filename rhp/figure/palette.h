@@ -17,6 +17,7 @@ namespace rhp::figure {
 void rest_joint_models(const Figure& figure, std::span<glm::mat4> out);
 
 // palette[j] = joint_models[j] * inverse_bind[j]; all three sizes equal.
-void skinning_palette(const Figure& figure, std::span<const glm::mat4> joint_models, std::span<glm::mat4> palette);
+void skinning_palette(const Figure& figure, std::span<const glm::mat4> joint_models,
+                      std::span<glm::mat4> palette);
 
 }  // namespace rhp::figure

@@ -42,7 +42,9 @@ bool is_limb(Bone b) {
 }
 
 // The rotation taking unit direction `from` onto `to` by the shortest arc.
-glm::quat arc(glm::vec3 from, glm::vec3 to) { return glm::rotation(glm::normalize(from), glm::normalize(to)); }
+glm::quat arc(glm::vec3 from, glm::vec3 to) {
+  return glm::rotation(glm::normalize(from), glm::normalize(to));
+}
 
 constexpr float kMinBoneLength = 1e-5f;
 
@@ -55,14 +57,15 @@ glm::mat4 trs(glm::vec3 t, glm::quat q, glm::vec3 s) {
 
 }  // namespace
 
-Expected<Retargeter> Retargeter::create(const Figure& figure, const HumanoidMap& map, RetargetOptions options) {
+Expected<Retargeter> Retargeter::create(const Figure& figure, const HumanoidMap& map,
+                                        RetargetOptions options) {
   const auto joints = figure.joints();
   if (map[Bone::hips] == kNone) return fail(figure.name() + ": cannot retarget: no joint plays the hips");
   for (int b = 0; b < body::kBoneCount; ++b) {
     const std::int32_t j = map.joint[static_cast<std::size_t>(b)];
     if (j != kNone && (j < 0 || static_cast<std::size_t>(j) >= joints.size()))
       return fail(figure.name() + ": cannot retarget: bone " +
-                   std::string(body::vrm_name(static_cast<Bone>(b))) + " maps to joint " + std::to_string(j) +
+                  std::string(body::vrm_name(static_cast<Bone>(b))) + " maps to joint " + std::to_string(j) +
                   ", outside the skeleton's " + std::to_string(joints.size()) + " joints");
   }
 
@@ -103,7 +106,8 @@ Expected<Retargeter> Retargeter::create(const Figure& figure, const HumanoidMap&
   for (int b = 0; b < body::kBoneCount; ++b) {
     const Bone bone = static_cast<Bone>(b);
     const std::optional<Bone> parent = body::parent(bone);
-    if (parent) correction[static_cast<std::size_t>(b)] = correction[static_cast<std::size_t>(body::index(*parent))];
+    if (parent)
+      correction[static_cast<std::size_t>(b)] = correction[static_cast<std::size_t>(body::index(*parent))];
     const std::int32_t j = map[bone];
     if (j == kNone) continue;
     JointPlan& plan = r.joints_[static_cast<std::size_t>(j)];
@@ -114,8 +118,8 @@ Expected<Retargeter> Retargeter::create(const Figure& figure, const HumanoidMap&
       std::optional<Bone> tail = tail_of(bone);
       while (tail && map[*tail] == kNone) tail = tail_of(*tail);
       if (tail) {
-        const glm::vec3 figure_dir =
-            c * (rest_position[static_cast<std::size_t>(map[*tail])] - rest_position[static_cast<std::size_t>(j)]);
+        const glm::vec3 figure_dir = c * (rest_position[static_cast<std::size_t>(map[*tail])] -
+                                          rest_position[static_cast<std::size_t>(j)]);
         const glm::vec3 t_pose_dir = t_pose[static_cast<std::size_t>(body::index(*tail))].translation -
                                      t_pose[static_cast<std::size_t>(b)].translation;
         if (glm::length(figure_dir) > kMinBoneLength && glm::length(t_pose_dir) > kMinBoneLength)

@@ -47,7 +47,8 @@ class Retargeter {
  public:
   // Needs the hips mapped (the root of every humanoid chain); other bones may
   // be missing. Errors name the figure.
-  static Expected<Retargeter> create(const Figure& figure, const HumanoidMap& map, RetargetOptions options = {});
+  static Expected<Retargeter> create(const Figure& figure, const HumanoidMap& map,
+                                     RetargetOptions options = {});
 
   std::size_t joint_count() const { return joints_.size(); }
   // The bone playing each joint (kNone for joints no bone drives).

@@ -25,7 +25,8 @@ behavior::ActionEvent event(const behavior::BehaviorModel& model, const char* ac
 }
 
 // One pack's poses over an 8 s cycle of gestures, from its own motion model.
-std::vector<body::Pose> pose_cycle(const game::present::AvatarPack& pack, const behavior::BehaviorModel& model) {
+std::vector<body::Pose> pose_cycle(const game::present::AvatarPack& pack,
+                                   const behavior::BehaviorModel& model) {
   motion::AvatarMotion motion(*pack.motion, body::Skeleton::default_humanoid());
   const std::vector<glm::vec3> seats = {{2.0f, 1.4f, 2.0f}, {-2.0f, 1.4f, 2.0f}, {0.0f, 1.4f, 3.0f}};
   motion::TargetLayout layout{seats};
@@ -77,19 +78,21 @@ bool run_palette_bench(const PaletteBenchConfig& config, PaletteBenchResult& res
   std::int64_t frames = 0;
   std::uint64_t allocations = 0;
   int tick = 0;
-  const double seconds = run_one_benchmark("figure/palettes", config.min_time_s, [&](benchmark::State& state) {
-    const std::uint64_t before = config.allocation_count ? config.allocation_count() : 0;
-    for (auto _ : state) {
-      for (std::size_t i = 0; i < avatars.size(); ++i) {
-        const auto& cycle = cycles[i % cycles.size()];
-        avatars[i].set_pose(cycle[static_cast<std::size_t>(tick + static_cast<int>(i) * 37) % cycle.size()]);
-        benchmark::DoNotOptimize(avatars[i].palette().data());
-      }
-      tick = (tick + 1) % kCycleTicks;
-    }
-    frames = static_cast<std::int64_t>(state.iterations());
-    allocations = (config.allocation_count ? config.allocation_count() : 0) - before;
-  });
+  const double seconds =
+      run_one_benchmark("figure/palettes", config.min_time_s, [&](benchmark::State& state) {
+        const std::uint64_t before = config.allocation_count ? config.allocation_count() : 0;
+        for (auto _ : state) {
+          for (std::size_t i = 0; i < avatars.size(); ++i) {
+            const auto& cycle = cycles[i % cycles.size()];
+            avatars[i].set_pose(
+                cycle[static_cast<std::size_t>(tick + static_cast<int>(i) * 37) % cycle.size()]);
+            benchmark::DoNotOptimize(avatars[i].palette().data());
+          }
+          tick = (tick + 1) % kCycleTicks;
+        }
+        frames = static_cast<std::int64_t>(state.iterations());
+        allocations = (config.allocation_count ? config.allocation_count() : 0) - before;
+      });
   if (frames <= 0) {
     error = "benchmark did not run";
     return false;
@@ -102,14 +105,16 @@ bool run_palette_bench(const PaletteBenchConfig& config, PaletteBenchResult& res
   return true;
 }
 
-bool run_pack_load_bench(const PackLoadConfig& config, std::vector<PackLoadResult>& results, std::string& error) {
+bool run_pack_load_bench(const PackLoadConfig& config, std::vector<PackLoadResult>& results,
+                         std::string& error) {
   for (const auto& folder : config.folders) {
     PackLoadResult r;
     std::vector<double> ms;
     for (int i = 0; i < std::max(1, config.repeats); ++i) {
       const std::size_t heap_before = config.live_heap_bytes ? config.live_heap_bytes() : 0;
       const auto start = std::chrono::steady_clock::now();
-      auto report = std::make_unique<game::present::PackReport>(game::present::check_pack(folder, config.context));
+      auto report =
+          std::make_unique<game::present::PackReport>(game::present::check_pack(folder, config.context));
       const auto stop = std::chrono::steady_clock::now();
       if (!report->pack) {
         error = folder + ": " + (report->problems.empty() ? "refused" : report->problems.front());

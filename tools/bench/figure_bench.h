@@ -41,8 +41,8 @@ struct PackLoadResult {
   std::size_t figure_file_bytes = 0;
   std::size_t joints = 0;
   std::size_t vertices = 0;
-  double ms_median = 0.0;          // check_pack (read, parse, validate, map, motion model)
-  std::size_t heap_bytes = 0;      // live heap held by the loaded pack
+  double ms_median = 0.0;      // check_pack (read, parse, validate, map, motion model)
+  std::size_t heap_bytes = 0;  // live heap held by the loaded pack
 };
 
 struct PackLoadConfig {
@@ -52,6 +52,7 @@ struct PackLoadConfig {
   std::function<std::size_t()> live_heap_bytes;  // the process's live heap (the `rhp` binary counts it)
 };
 
-bool run_pack_load_bench(const PackLoadConfig& config, std::vector<PackLoadResult>& results, std::string& error);
+bool run_pack_load_bench(const PackLoadConfig& config, std::vector<PackLoadResult>& results,
+                         std::string& error);
 
 }  // namespace rhp::bench

@@ -147,20 +147,21 @@ bool run_runtime_bench(const RuntimeBenchConfig& config, RuntimeBenchResult& res
   std::uint64_t events = 0;
   std::uint64_t driven = 0;
   std::uint64_t recomputed = 0;
-  const double seconds = run_one_benchmark("runtime/avatar_frames", config.min_time_s, [&](benchmark::State& state) {
-    const std::uint64_t allocs_before = config.allocation_count ? config.allocation_count() : 0;
-    const std::uint64_t events_before = world->events;
-    const std::uint64_t driven_before = world->driven_bones;
-    const std::uint64_t recomputed_before = world->recomputed_bones;
-    for (auto _ : state) world->frame();
-    const std::uint64_t allocs_after = config.allocation_count ? config.allocation_count() : 0;
-    frames = static_cast<std::int64_t>(state.iterations());
-    allocations = allocs_after - allocs_before;
-    events = world->events - events_before;
-    driven = world->driven_bones - driven_before;
-    recomputed = world->recomputed_bones - recomputed_before;
-    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(world->avatars.size()));
-  });
+  const double seconds =
+      run_one_benchmark("runtime/avatar_frames", config.min_time_s, [&](benchmark::State& state) {
+        const std::uint64_t allocs_before = config.allocation_count ? config.allocation_count() : 0;
+        const std::uint64_t events_before = world->events;
+        const std::uint64_t driven_before = world->driven_bones;
+        const std::uint64_t recomputed_before = world->recomputed_bones;
+        for (auto _ : state) world->frame();
+        const std::uint64_t allocs_after = config.allocation_count ? config.allocation_count() : 0;
+        frames = static_cast<std::int64_t>(state.iterations());
+        allocations = allocs_after - allocs_before;
+        events = world->events - events_before;
+        driven = world->driven_bones - driven_before;
+        recomputed = world->recomputed_bones - recomputed_before;
+        state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(world->avatars.size()));
+      });
 
   if (frames <= 0) {
     error = "benchmark did not run";

@@ -31,7 +31,8 @@ std::vector<std::uint8_t> humanoid_glb(bool drop_left_hand = false) {
     const auto& t = skeleton.rest_offset[static_cast<std::size_t>(b)];
     node_of[b] = static_cast<int>(nodes.size());
     nodes.push_back({{"name", std::string(rhp::body::vrm_name(bone))}, {"translation", {t.x, t.y, t.z}}});
-    if (auto p = rhp::body::parent(bone)) nodes[static_cast<std::size_t>(node_of[rhp::body::index(*p)])]["children"].push_back(node_of[b]);
+    if (auto p = rhp::body::parent(bone))
+      nodes[static_cast<std::size_t>(node_of[rhp::body::index(*p)])]["children"].push_back(node_of[b]);
   }
   d.json["nodes"] = nodes;
   d.json["scenes"] = {{{"nodes", {0}}}};
@@ -47,9 +48,8 @@ std::string manifest(const std::string& name, const std::string& extra = "") {
 class PackDir : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("rhp_pack_test_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = fs::temp_directory_path() / ("rhp_pack_test_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
@@ -82,10 +82,11 @@ std::string joined(const std::vector<std::string>& lines) {
 
 TEST(Manifest, ReadsEveryField) {
   PackManifest m;
-  const auto problems = parse_manifest(R"({"format": "rhp.avatar", "version": 1, "name": "fish", "kind": "creature",
+  const auto problems =
+      parse_manifest(R"({"format": "rhp.avatar", "version": 1, "name": "fish", "kind": "creature",
       "figure": "fish.glb", "motion_model": "motion.json", "bones": {"hips": "body", "leftUpperArm": "fin_L"},
       "licence": "CC0-1.0", "author": "me", "display_colour": "#FF8000"})",
-                                       "fish/avatar.json", m);
+                     "fish/avatar.json", m);
   ASSERT_TRUE(problems.empty()) << joined(problems);
   EXPECT_EQ(m.name, "fish");
   EXPECT_EQ(m.kind, FigureKind::creature);
@@ -105,7 +106,8 @@ TEST(Manifest, ReportsEveryProblemNotOnlyTheFirst) {
       "figure": "../../etc/passwd.glb", "display_colour": "orange", "colour": 3, "kind": "ghost"})",
                                        "p/avatar.json", m);
   EXPECT_TRUE(mentions(problems, "p/avatar.json: /name: must be 1 to 64")) << joined(problems);
-  EXPECT_TRUE(mentions(problems, "/figure: \"../../etc/passwd.glb\" may not leave the pack folder")) << joined(problems);
+  EXPECT_TRUE(mentions(problems, "/figure: \"../../etc/passwd.glb\" may not leave the pack folder"))
+      << joined(problems);
   EXPECT_TRUE(mentions(problems, "/display_colour: must be \"#rrggbb\", not \"orange\"")) << joined(problems);
   EXPECT_TRUE(mentions(problems, "missing \"licence\"")) << joined(problems);
   EXPECT_TRUE(mentions(problems, "colour")) << joined(problems);  // the unknown key
@@ -115,9 +117,11 @@ TEST(Manifest, ReportsEveryProblemNotOnlyTheFirst) {
 
 TEST(Manifest, RefusesAbsolutePathsWrongExtensionsAndAWrongFormat) {
   PackManifest m;
-  auto problems = parse_manifest(manifest("a").replace(manifest("a").find("figure.glb"), 10, "/tmp/x.glb"), "a.json", m);
+  auto problems =
+      parse_manifest(manifest("a").replace(manifest("a").find("figure.glb"), 10, "/tmp/x.glb"), "a.json", m);
   EXPECT_TRUE(mentions(problems, "must be relative to the pack folder")) << joined(problems);
-  problems = parse_manifest(manifest("a").replace(manifest("a").find("figure.glb"), 10, "figure.fbx"), "a.json", m);
+  problems =
+      parse_manifest(manifest("a").replace(manifest("a").find("figure.glb"), 10, "figure.fbx"), "a.json", m);
   EXPECT_TRUE(mentions(problems, "must be a .glb, .vrm or .gltf file")) << joined(problems);
   problems = parse_manifest(R"({"format": "rhp.motion", "version": 1})", "a.json", m);
   EXPECT_TRUE(mentions(problems, "unknown format")) << joined(problems);
@@ -148,7 +152,8 @@ TEST_F(PackDir, AHumanoidMissingRequiredBonesIsRefusedNamingThem) {
   const std::string dir = make_pack("nohands", manifest("nohands"), humanoid_glb(/*drop_left_hand=*/true));
   const PackReport report = check_pack(dir, {});
   EXPECT_FALSE(report.pack);
-  EXPECT_TRUE(mentions(report.problems, "required humanoid bones not mapped: leftHand")) << joined(report.problems);
+  EXPECT_TRUE(mentions(report.problems, "required humanoid bones not mapped: leftHand"))
+      << joined(report.problems);
 }
 
 TEST_F(PackDir, ABoneMapNamingAMissingJointIsRefused) {
@@ -159,7 +164,8 @@ TEST_F(PackDir, ABoneMapNamingAMissingJointIsRefused) {
 }
 
 TEST_F(PackDir, ACorruptFigureIsRefusedWithTheFileNamed) {
-  const std::string dir = make_pack("broken", manifest("broken"), {'g', 'l', 'T', 'F', 2, 0, 0, 0, 99, 0, 0, 0});
+  const std::string dir =
+      make_pack("broken", manifest("broken"), {'g', 'l', 'T', 'F', 2, 0, 0, 0, 99, 0, 0, 0});
   const PackReport report = check_pack(dir, {});
   EXPECT_FALSE(report.pack);
   ASSERT_FALSE(report.problems.empty());
@@ -198,7 +204,8 @@ TEST_F(PackDir, PresenterPlaysPlannerEventsOnThePacksFigure) {
   ASSERT_TRUE(behavior.ok()) << behavior.error().message;
   auto motion = rhp::motion::load_motion_model(assets + "/motion/humanoid.json", behavior.value());
   ASSERT_TRUE(motion.ok()) << motion.error().message;
-  PackContext context{&behavior.value(), std::make_shared<const rhp::motion::MotionModel>(std::move(motion).value())};
+  PackContext context{&behavior.value(),
+                      std::make_shared<const rhp::motion::MotionModel>(std::move(motion).value())};
 
   const std::string dir = make_pack("alice", manifest("alice"));
   PackReport report = check_pack(dir, context);
@@ -222,7 +229,8 @@ TEST_F(PackDir, PresenterPlaysPlannerEventsOnThePacksFigure) {
   const glm::vec3 hand_after(p.joint_models()[static_cast<std::size_t>(hand)][3]);
   // Hands up: the right hand rises well above the head's rest height; the feet stay.
   EXPECT_GT(hand_after.y, 1.7f) << "hand at " << hand_after.y << ", was " << hand_before.y;
-  EXPECT_LT(glm::distance(glm::vec3(p.joint_models()[static_cast<std::size_t>(foot)][3]), foot_before), 1e-5f);
+  EXPECT_LT(glm::distance(glm::vec3(p.joint_models()[static_cast<std::size_t>(foot)][3]), foot_before),
+            1e-5f);
   // The palette is what skinning uses: joint model · inverse bind (identity here).
   EXPECT_EQ(p.palette()[static_cast<std::size_t>(hand)], p.joint_models()[static_cast<std::size_t>(hand)]);
 }

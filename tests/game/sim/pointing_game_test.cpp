@@ -96,7 +96,8 @@ TEST(PointingGame, PointingWhenHandsUpAreDueIsTheWrongAction) {
   act(*sim, {say(p1, B), point(p1, p2)});
   act(*sim, {say(p2, C), point(p2, p0)});
   ASSERT_TRUE(sim->finished());
-  EXPECT_NE(sim->result().find("did pointing instead of putting both hands up"), std::string::npos) << sim->result();
+  EXPECT_NE(sim->result().find("did pointing instead of putting both hands up"), std::string::npos)
+      << sim->result();
 }
 
 TEST(PointingGame, TooSlowAfterFiveSeconds) {
@@ -117,8 +118,8 @@ TEST(PointingGame, RefusesTooFewOrTooManyPlayers) {
 }
 
 // A whole game with bots in every seat; returns each tick's checksum.
-std::vector<std::uint64_t> play_with_bots(std::uint64_t seed, int players, int error_per_mille, Sim** keep = nullptr,
-                                          std::unique_ptr<Sim>* owner = nullptr) {
+std::vector<std::uint64_t> play_with_bots(std::uint64_t seed, int players, int error_per_mille,
+                                          Sim** keep = nullptr, std::unique_ptr<Sim>* owner = nullptr) {
   auto sim = pointing_game(players, seed);
   std::vector<bots::Bot> bots;
   for (int i = 0; i < players; ++i) {
@@ -198,7 +199,8 @@ TEST(SimCommands, BadCommandsAreDroppedAndTheSimGoesOn) {
   Symbol bad = Symbol::pointing_at(1);
   bad.param[3] = 9;  // an unused parameter set: invalid
   std::vector<Command> cmds = {{200, Symbol::hands_up()}, {static_cast<std::uint8_t>(leader), bad}};
-  for (int i = 0; i < 5; ++i) cmds.push_back({static_cast<std::uint8_t>((leader + 1) % 3), Symbol::folding_arms()});
+  for (int i = 0; i < 5; ++i)
+    cmds.push_back({static_cast<std::uint8_t>((leader + 1) % 3), Symbol::folding_arms()});
   act(*sim, cmds);
   const auto dropped = test::texts(*sim, SimEvent::Kind::dropped);
   ASSERT_EQ(dropped.size(), 3u) << test::all_events(*sim);

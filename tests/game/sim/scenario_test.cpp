@@ -53,12 +53,13 @@ TEST(ScenarioSandbox, MetatablesWithCollectorHooksAreRefused) {
 }
 
 TEST(ScenarioErrors, ARunawayLoopIsStoppedAtItsLine) {
-  auto sim = make_inline("local S = {name = 'runaway'}\n"
-                         "function S.on_tick(game, tick)\n"
-                         "  local n = 0\n"
-                         "  while true do n = n + 1 end\n"
-                         "end\n"
-                         "return S\n");
+  auto sim = make_inline(
+      "local S = {name = 'runaway'}\n"
+      "function S.on_tick(game, tick)\n"
+      "  local n = 0\n"
+      "  while true do n = n + 1 end\n"
+      "end\n"
+      "return S\n");
   ASSERT_TRUE(sim);
   sim->advance(1, {});
   ASSERT_TRUE(sim->finished());
@@ -70,13 +71,14 @@ TEST(ScenarioErrors, ARunawayLoopIsStoppedAtItsLine) {
 }
 
 TEST(ScenarioErrors, AnErrorNamesScriptAndLineAndContinueKeepsTheGameGoing) {
-  auto sim = make_inline("local S = {name = 'oops', on_error = 'continue'}\n"
-                         "function S.on_symbol(game, who, sym)\n"
-                         "  local t = nil\n"
-                         "  return t.field\n"
-                         "end\n"
-                         "function S.on_tick(game, tick) game.state.ticks = tick end\n"
-                         "return S\n");
+  auto sim = make_inline(
+      "local S = {name = 'oops', on_error = 'continue'}\n"
+      "function S.on_symbol(game, who, sym)\n"
+      "  local t = nil\n"
+      "  return t.field\n"
+      "end\n"
+      "function S.on_tick(game, tick) game.state.ticks = tick end\n"
+      "return S\n");
   ASSERT_TRUE(sim);
   const Command c{0, rhp::symbol::Symbol::hands_up()};
   sim->advance(1, std::span(&c, 1));
@@ -110,7 +112,8 @@ TEST(ScenarioErrors, ABadDeclarationIsRefusedAtLoad) {
   auto s = test::setup_for("return {name = 'x', min_players = 5}", "decl.lua", 2);
   auto sim = Sim::create(s);
   ASSERT_FALSE(sim.ok());
-  EXPECT_NE(sim.error().message.find("for 5 to 64 participants, not 2"), std::string::npos) << sim.error().message;
+  EXPECT_NE(sim.error().message.find("for 5 to 64 participants, not 2"), std::string::npos)
+      << sim.error().message;
   s.scenario_source = "return 42";
   sim = Sim::create(s);
   ASSERT_FALSE(sim.ok());
@@ -154,7 +157,10 @@ TEST(ScenarioState, StateRoundTripsAndAFunctionInItIsNamed) {
   sim->advance(1, {});
   sim->advance(2, {});
   const std::uint64_t at2 = sim->checksum();
-  { auto st = sim->load(at0); ASSERT_TRUE(st.ok()) << st.error().message; }
+  {
+    auto st = sim->load(at0);
+    ASSERT_TRUE(st.ok()) << st.error().message;
+  }
   EXPECT_EQ(sim->tick(), 0);
   sim->advance(1, {});
   sim->advance(2, {});

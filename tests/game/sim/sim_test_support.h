@@ -17,7 +17,8 @@ namespace game::sim::test {
 
 inline const rhp::behavior::BehaviorModel& behavior() {
   static const rhp::behavior::BehaviorModel model = [] {
-    auto m = rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json");
+    auto m =
+        rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json");
     if (!m.ok()) throw std::runtime_error(m.error().message);
     return std::move(m).value();
   }();

@@ -172,7 +172,8 @@ TEST(Retarget, IdentityPoseLeavesATPoseRigAtRest) {
   rest_joint_models(figure, rest);
   for (std::size_t j = 0; j < rest.size(); ++j) {
     for (int c = 0; c < 4; ++c)
-      for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.joints[j][c][k], rest[j][c][k], 1e-5f) << figure.joints()[j].name;
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(r.joints[j][c][k], rest[j][c][k], 1e-5f) << figure.joints()[j].name;
   }
 }
 
@@ -252,8 +253,8 @@ TEST(Retarget, MissingLowerArmStillAlignsTheUpperArmTowardTheHand) {
   const Figure figure = make_rig(style);
   const Result r = retarget(figure, body::Pose::identity());
   const auto want = normalised(body::Pose::identity());
-  expect_near(glm::vec3(r.joints[figure.find_joint("leftHand")][3]), want[body::index(Bone::left_hand)].translation,
-              1e-4f, "leftHand");
+  expect_near(glm::vec3(r.joints[figure.find_joint("leftHand")][3]),
+              want[body::index(Bone::left_hand)].translation, 1e-4f, "leftHand");
 }
 
 TEST(Retarget, Vrm0FigureFacingMinusZIsTurnedToFacePlusZ) {
@@ -286,7 +287,8 @@ TEST(Retarget, JointsNoBoneDrivesRideAlongWithTheirParent) {
   }
   for (std::size_t j = 0; j < base.joints().size(); ++j) {
     if (base.joints()[j].parent != kNoParent)
-      raw.nodes[static_cast<std::size_t>(base.joints()[j].parent)].children.push_back(static_cast<std::int32_t>(j));
+      raw.nodes[static_cast<std::size_t>(base.joints()[j].parent)].children.push_back(
+          static_cast<std::int32_t>(j));
   }
   RawNode hat;
   hat.name = "hat";
