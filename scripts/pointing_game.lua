@@ -18,12 +18,7 @@ local TURN_TICKS = 150 -- 5 s at 30 ticks per second
 local ROUNDS = 6
 local NEXT_WORD = {A = "B", B = "C"}
 
-local function name_of(id)
-  for _, p in ipairs(rhp.participants()) do
-    if p.id == id then return p.name end
-  end
-  return "P" .. tostring(id + 1)
-end
+local name_of = rhp.name
 
 local function ask(st)
   st.said, st.acted, st.target = false, false, nil
@@ -40,16 +35,21 @@ local function ask(st)
   rhp.timer("turn", TURN_TICKS)
 end
 
-local function fail(st, who, why)
-  rhp.cancel("turn")
-  rhp.feedback(who, name_of(who) .. " " .. why)
-  rhp.score(who, -1)
-  local lines = {name_of(who) .. " " .. why .. " in round " .. st.round .. "."}
+-- Ends the game: `headline`, then everyone's score, on the screen and as the result.
+local function game_over(headline)
+  local lines = {headline}
   for _, p in ipairs(rhp.participants()) do
     lines[#lines + 1] = string.format("%s: %d", p.name, rhp.score(p.id))
   end
   rhp.show("Game over\n" .. table.concat(lines, "\n"))
   rhp.finish(table.concat(lines, "; "))
+end
+
+local function fail(st, who, why)
+  rhp.cancel("turn")
+  rhp.feedback(who, name_of(who) .. " " .. why)
+  rhp.score(who, -1)
+  game_over(name_of(who) .. " " .. why .. " in round " .. st.round .. ".")
 end
 
 -- Both parts of the turn are done: pass it on.
@@ -60,15 +60,7 @@ local function complete(st)
   rhp.prompt(who, nil)
   if st.word == "C" then
     st.leader = who
-    if st.round >= ROUNDS then
-      local lines = {"All " .. ROUNDS .. " rounds played."}
-      for _, p in ipairs(rhp.participants()) do
-        lines[#lines + 1] = string.format("%s: %d", p.name, rhp.score(p.id))
-      end
-      rhp.show("Game over\n" .. table.concat(lines, "\n"))
-      rhp.finish(table.concat(lines, "; "))
-      return
-    end
+    if st.round >= ROUNDS then return game_over("All " .. ROUNDS .. " rounds played.") end
     st.round = st.round + 1
     st.word = "A"
     rhp.log(name_of(who) .. " leads round " .. st.round)

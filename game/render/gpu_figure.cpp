@@ -49,6 +49,17 @@ glm::vec4 material_color(const rhp::figure::Figure& figure, std::int32_t materia
   return figure.materials()[static_cast<std::size_t>(material)].base_color_factor;
 }
 
+// One mesh's triangles, offset to where its vertices start in the shared buffer.
+void append_submesh(const std::vector<std::uint32_t>& mesh_indices, std::uint32_t base, glm::vec4 color,
+                    std::vector<std::uint32_t>& indices, std::vector<GpuSubmesh>& submeshes) {
+  GpuSubmesh sub;
+  sub.first_index = static_cast<std::uint32_t>(indices.size());
+  sub.index_count = static_cast<std::uint32_t>(mesh_indices.size());
+  sub.base_color = color;
+  for (std::uint32_t i : mesh_indices) indices.push_back(base + i);
+  if (sub.index_count > 0) submeshes.push_back(sub);
+}
+
 }  // namespace
 
 GpuFigure::GpuFigure(GpuFigure&& other) noexcept
@@ -123,12 +134,7 @@ rhp::Expected<GpuFigure> GpuFigure::create(const rhp::figure::Figure& figure) {
       hi = glm::max(hi, p);
       vertices.push_back(vx);
     }
-    GpuSubmesh sub;
-    sub.first_index = static_cast<std::uint32_t>(indices.size());
-    sub.index_count = static_cast<std::uint32_t>(mesh.indices.size());
-    sub.base_color = material_color(figure, mesh.material);
-    for (std::uint32_t i : mesh.indices) indices.push_back(base + i);
-    if (sub.index_count > 0) out.submeshes_.push_back(sub);
+    append_submesh(mesh.indices, base, material_color(figure, mesh.material), indices, out.submeshes_);
   }
 
   for (const rhp::figure::RigidMesh& mesh : figure.rigid_meshes()) {
@@ -150,12 +156,7 @@ rhp::Expected<GpuFigure> GpuFigure::create(const rhp::figure::Figure& figure) {
       hi = glm::max(hi, p);
       vertices.push_back(vx);
     }
-    GpuSubmesh sub;
-    sub.first_index = static_cast<std::uint32_t>(indices.size());
-    sub.index_count = static_cast<std::uint32_t>(mesh.indices.size());
-    sub.base_color = material_color(figure, mesh.material);
-    for (std::uint32_t i : mesh.indices) indices.push_back(base + i);
-    if (sub.index_count > 0) out.submeshes_.push_back(sub);
+    append_submesh(mesh.indices, base, material_color(figure, mesh.material), indices, out.submeshes_);
   }
   if (indices.empty()) return rhp::fail(who + "has no triangles to draw");
   out.rest_min_ = lo;

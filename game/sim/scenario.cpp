@@ -99,6 +99,17 @@ int api_participants(lua_State* L) {
   return 1;
 }
 
+int api_name(lua_State* L) {
+  const int who = participant_arg(L, 1);
+  for (const auto& p : engine_of(L).participants()) {
+    if (p.id == who) {
+      lua_pushlstring(L, p.name.data(), p.name.size());
+      return 1;
+    }
+  }
+  return 0;
+}
+
 int api_show(lua_State* L) {
   engine_of(L).show(text_arg(L, 1));
   return 0;
@@ -322,13 +333,13 @@ void open_sandbox(lua_State* L, ScenarioEngine& engine) {
   lua_pushcfunction(L, safe_setmetatable);
   lua_setglobal(L, "setmetatable");
 
-  static const luaL_Reg api[] = {{"tick", api_tick},         {"participants", api_participants},
-                                 {"show", api_show},         {"bubble", api_bubble},
-                                 {"feedback", api_feedback}, {"score", api_score},
-                                 {"timer", api_timer},       {"cancel", api_cancel},
-                                 {"prompt", api_prompt},     {"finish", api_finish},
-                                 {"log", api_log},           {"random", api_random},
-                                 {nullptr, nullptr}};
+  static const luaL_Reg api[] = {{"tick", api_tick},     {"participants", api_participants},
+                                 {"name", api_name},     {"show", api_show},
+                                 {"bubble", api_bubble}, {"feedback", api_feedback},
+                                 {"score", api_score},   {"timer", api_timer},
+                                 {"cancel", api_cancel}, {"prompt", api_prompt},
+                                 {"finish", api_finish}, {"log", api_log},
+                                 {"random", api_random}, {nullptr, nullptr}};
   lua_newtable(L);
   lua_pushlightuserdata(L, &engine);
   luaL_setfuncs(L, api, 1);

@@ -106,12 +106,7 @@ end
 
 -- Participants -----------------------------------------------------------------
 
-local function name_of(id)
-  for _, p in ipairs(rhp.participants()) do
-    if p.id == id then return p.name end
-  end
-  return "P" .. tostring(id + 1)
-end
+local name_of = rhp.name
 
 -- The lesson's text with {R} replaced by the name of who plays R.
 local function fill(st, text)
