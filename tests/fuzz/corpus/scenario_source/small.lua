@@ -1,0 +1,1 @@
+local S = {name="x"} function S.on_tick(g,t) g.state[t] = {t} end return S
