@@ -150,7 +150,7 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
       for (const auto& sym : symbols)
         local_commands.push_back({static_cast<rhp::symbol::ParticipantId>(local), sym});
 
-    while (accumulator >= kTick) {
+    while (accumulator >= kTick && sim.tick() < last_tick) {
       accumulator -= kTick;
       s.step(local_commands);
       local_commands.clear();
