@@ -12,9 +12,9 @@
 namespace {
 
 const rhp::behavior::BehaviorModel& behavior() {
-  static const auto* m = new rhp::behavior::BehaviorModel(
-      std::move(rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json")
-                    .value()));
+  static const auto* m = new rhp::behavior::BehaviorModel(std::move(
+      rhp::behavior::load_behavior_model(std::string(RHP_SOURCE_DIR) + "/assets/behavior/default.json")
+          .value()));
   return *m;
 }
 
@@ -27,7 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   setup.scenario_name = "fuzz.lua";
   setup.limits.instructions_per_call = 200'000;
   setup.limits.memory_bytes = 8u << 20;
-  for (int i = 0; i < 3; ++i) setup.participants.push_back({"P" + std::to_string(i + 1), "player", i, "human"});
+  for (int i = 0; i < 3; ++i)
+    setup.participants.push_back({"P" + std::to_string(i + 1), "player", i, "human"});
   auto sim = game::sim::Sim::create(setup);
   if (!sim.ok()) {
     if (sim.error().message.empty()) std::abort();

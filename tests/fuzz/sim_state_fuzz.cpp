@@ -31,7 +31,8 @@ World& world() {
     setup.behavior = &out->behavior;
     setup.scenario_source = ss.str();
     setup.scenario_name = "scripts/pointing_game.lua";
-    for (int i = 0; i < 3; ++i) setup.participants.push_back({"P" + std::to_string(i + 1), "player", i, "human"});
+    for (int i = 0; i < 3; ++i)
+      setup.participants.push_back({"P" + std::to_string(i + 1), "player", i, "human"});
     out->sim = std::move(game::sim::Sim::create(setup).value());
     return out;
   }();
