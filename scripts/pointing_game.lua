@@ -10,7 +10,7 @@ local S = {
   words = {"A", "B", "C"},
   min_players = 3,
   max_players = 8,
-  transfer_rules = "pointing_game",
+  transfer_rules = "standing", -- players stand in a circle (assets/transfer_rules/default.json)
   on_error = "end",
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "rhp/symbol/symbol.h"
+#include "rhp/symbol/transfer_rules.h"
 
 namespace rhp::app {
 
@@ -95,6 +96,31 @@ Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o,
   auto sim = game::sim::Sim::create(setup);
   if (!sim.ok()) return sim.error();
   std::unique_ptr<PlaySession> s(new PlaySession());
+  s->behavior_ = models.behavior;
+  // The scenario chooses the situation's behavior model and transfer rules.
+  const game::sim::ScenarioInfo info = sim.value()->scenario_info();
+  if (!info.behavior.empty() && info.behavior != "default") {
+    if (info.behavior.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+      return fail(setup.scenario_name + ": behavior \"" + info.behavior +
+                  "\" is not a model name (a-z 0-9 _ -)");
+    auto chosen = behavior::load_behavior_model(asset_dir() + "/behavior/" + info.behavior + ".json");
+    if (!chosen.ok()) return fail(setup.scenario_name + ": its behavior model: " + chosen.error().message);
+    s->behavior_ = std::make_shared<const behavior::BehaviorModel>(std::move(chosen).value());
+    setup.behavior = s->behavior_.get();
+    sim = game::sim::Sim::create(setup);
+    if (!sim.ok()) return sim.error();
+  }
+  if (!info.transfer_rules.empty()) {
+    const std::string rules_path = asset_dir() + "/transfer_rules/default.json";
+    auto rules = symbol::load_transfer_rules(rules_path);
+    if (!rules.ok()) return rules.error();
+    if (rules.value().situation(info.transfer_rules) == nullptr) {
+      std::string known;
+      for (const auto& sit : rules.value().situations()) known += (known.empty() ? "" : ", ") + sit.name();
+      return fail(setup.scenario_name + ": transfer_rules \"" + info.transfer_rules +
+                  "\" is not a situation of " + rules_path + " (" + known + ")");
+    }
+  }
   s->sim_ = std::move(sim).value();
   s->local_seat_ = local_seat;
   const int bots = o.bots < 0 ? o.players - (local_seat >= 0 ? 1 : 0) : o.bots;

@@ -38,6 +38,9 @@ class PlaySession {
   // Runs the next tick with the bots' commands and `local` (the person's).
   void step(const std::vector<game::sim::Command>& local = {});
   const game::sim::Sim& sim() const { return *sim_; }
+  // The behavior model the scenario chose (the site's default unless it names one).
+  const behavior::BehaviorModel& behavior() const { return *behavior_; }
+  const std::shared_ptr<const behavior::BehaviorModel>& behavior_model() const { return behavior_; }
   const std::vector<game::sim::Command>& last_commands() const { return commands_; }
   int local_seat() const { return local_seat_; }
 
@@ -48,6 +51,7 @@ class PlaySession {
  private:
   PlaySession() = default;
 
+  std::shared_ptr<const behavior::BehaviorModel> behavior_;
   std::unique_ptr<game::sim::Sim> sim_;
   std::vector<game::bots::Bot> bots_;
   std::vector<game::sim::Command> commands_;

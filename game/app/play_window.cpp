@@ -48,13 +48,6 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     std::fprintf(stderr, "rhp play: %s; playing headless instead\n", context.error().message.c_str());
     return run_play_headless(o, models);
   }
-  auto library = load_pack_library(models);
-  if (!library.ok()) {
-    std::fprintf(stderr, "rhp play: %s\n", library.error().message.c_str());
-    return 1;
-  }
-  for (const auto& refused : library.value().refused())
-    std::fprintf(stderr, "rhp play: pack refused: %s\n", refused.c_str());
   const int local = o.bots >= o.players ? -1 : 0;
   auto session = PlaySession::create(o, models, local);
   if (!session.ok()) {
@@ -63,6 +56,20 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
   }
   PlaySession& s = *session.value();
   const auto& sim = s.sim();
+  // Packs' motion models are checked against the behavior model the scenario chose.
+  auto scenario_models = s.behavior_model() == models.behavior ? Expected<SiteModels>(models)
+                                                               : load_site_models(s.behavior_model());
+  if (!scenario_models.ok()) {
+    std::fprintf(stderr, "rhp play: %s\n", scenario_models.error().message.c_str());
+    return 1;
+  }
+  auto library = load_pack_library(scenario_models.value());
+  if (!library.ok()) {
+    std::fprintf(stderr, "rhp play: %s\n", library.error().message.c_str());
+    return 1;
+  }
+  for (const auto& refused : library.value().refused())
+    std::fprintf(stderr, "rhp play: pack refused: %s\n", refused.c_str());
   const std::size_t n = sim.participants().size();
 
   auto renderer = game::render::Renderer::create();
@@ -81,7 +88,7 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
   spec.count = n;
   spec.site_override = o.show_as;
   spec.ticks = 0.0;
-  auto scene = RenderScene::create(spec, models, library.value());
+  auto scene = RenderScene::create(spec, scenario_models.value(), library.value());
   if (!scene.ok()) {
     std::fprintf(stderr, "rhp play: %s\n", scene.error().message.c_str());
     return 1;
@@ -133,7 +140,7 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
   std::vector<rhp::symbol::Symbol> symbols;
   std::vector<std::string> last_action(n);
   std::deque<std::string> feedback;
-  const std::size_t mental_count = models.behavior->mental_parameters().size();
+  const std::size_t mental_count = s.behavior().mental_parameters().size();
   std::vector<rhp::Fixed> mental(mental_count);
   double accumulator = 0.0;
   auto previous = clock::now();

@@ -72,7 +72,7 @@ int run_sim_bench(const SimBenchOptions& o) {
     commands += log.back().size();
   }
   game::sim::SimSetup setup;
-  setup.behavior = models.value().behavior.get();
+  setup.behavior = &session.value()->behavior();
   auto source = load_scenario_source(o.scenario);
   if (!source.ok()) {
     std::fprintf(stderr, "rhp bench sim: %s\n", source.error().message.c_str());

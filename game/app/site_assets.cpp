@@ -5,10 +5,14 @@
 namespace rhp::app {
 
 Expected<SiteModels> load_site_models() {
-  SiteModels models;
   auto behavior = behavior::load_behavior_model(asset_dir() + "/behavior/default.json");
   if (!behavior.ok()) return behavior.error();
-  models.behavior = std::make_shared<const behavior::BehaviorModel>(std::move(behavior).value());
+  return load_site_models(std::make_shared<const behavior::BehaviorModel>(std::move(behavior).value()));
+}
+
+Expected<SiteModels> load_site_models(std::shared_ptr<const behavior::BehaviorModel> behavior) {
+  SiteModels models;
+  models.behavior = std::move(behavior);
   auto motion = motion::load_motion_model(asset_dir() + "/motion/humanoid.json", *models.behavior);
   if (!motion.ok()) return motion.error();
   models.humanoid_motion = std::make_shared<const motion::MotionModel>(std::move(motion).value());

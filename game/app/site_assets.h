@@ -21,6 +21,9 @@ struct SiteModels {
 
 // assets/behavior/default.json and assets/motion/humanoid.json.
 Expected<SiteModels> load_site_models();
+// The same with another behavior model (a scenario's choice): the shared
+// humanoid motion model is checked against it again.
+Expected<SiteModels> load_site_models(std::shared_ptr<const behavior::BehaviorModel> behavior);
 // Every pack in assets/avatars/ (bad ones reported in refused()).
 Expected<game::present::PackLibrary> load_pack_library(const SiteModels& models);
 

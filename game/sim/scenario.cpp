@@ -528,6 +528,7 @@ rhp::Expected<std::unique_ptr<Scenario>> Scenario::load(std::string_view source,
   if (auto st = string_field("name", s->info_.name); !st.ok()) return st.error();
   if (s->info_.name.empty()) return rhp::fail(chunk_name + ": scenario.name is missing");
   if (auto st = string_field("transfer_rules", s->info_.transfer_rules); !st.ok()) return st.error();
+  if (auto st = string_field("behavior", s->info_.behavior); !st.ok()) return st.error();
   std::string on_error = "end";
   if (auto st = string_field("on_error", on_error); !st.ok()) return st.error();
   if (on_error != "end" && on_error != "continue")

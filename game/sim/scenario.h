@@ -60,7 +60,8 @@ struct ScenarioInfo {
   int min_players = 1;
   int max_players = rhp::symbol::kMaxParticipants;
   bool end_on_error = true;    // false: a handler error is reported and the game goes on
-  std::string transfer_rules;  // situation name in the transfer rules file ("" = default)
+  std::string transfer_rules;  // situation name in the transfer rules file ("" = the site's default)
+  std::string behavior;        // behavior model name, assets/behavior/<name>.json ("" = default)
 };
 
 class Scenario {

@@ -103,3 +103,13 @@ add_test(NAME e2e.play_window COMMAND ${rhp_under_x} play --players 4 --max-seco
          --screenshot ${CMAKE_CURRENT_BINARY_DIR}/play.png)
 set_tests_properties(e2e.play_window PROPERTIES
   PASS_REGULAR_EXPRESSION "in a window, 4 participants \\(you are P1, bots play the rest\\).*last frame -> .*play.png.*\nticks: 60,")
+# A scenario chooses its situation's transfer rules and behavior model; names
+# the site does not have are refused, naming the script and what is known.
+add_test(NAME e2e.play_unknown_situation COMMAND ${CMAKE_COMMAND} -E env RHP_SCRIPTS=${PROJECT_SOURCE_DIR}/tests/data/scripts/bad_situation
+         $<TARGET_FILE:rhp> play --headless --players 3)
+set_tests_properties(e2e.play_unknown_situation PROPERTIES
+  PASS_REGULAR_EXPRESSION "transfer_rules \"nowhere\" is not a situation of .*default.json \\(dance_lesson, seated, standing\\)")
+add_test(NAME e2e.play_unknown_behavior COMMAND ${CMAKE_COMMAND} -E env RHP_SCRIPTS=${PROJECT_SOURCE_DIR}/tests/data/scripts/bad_behavior
+         $<TARGET_FILE:rhp> play --headless --players 3)
+set_tests_properties(e2e.play_unknown_behavior PROPERTIES
+  PASS_REGULAR_EXPRESSION "pointing_game.lua: its behavior model: .*nosuch.json")

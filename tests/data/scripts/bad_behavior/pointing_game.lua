@@ -1,0 +1,1 @@
+return {name = "x", min_players = 1, behavior = "nosuch"}
