@@ -50,11 +50,13 @@ function(rhp_test name)
                        PROPERTIES ENVIRONMENT "RHP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-# rhp_fuzz(<name> SOURCES ... DEPS ...): a libFuzzer target. Without libFuzzer it
-# links a small driver that replays every file of tests/fuzz/corpus/<name>/ so
-# the seeds run in every CTest build and the target never rots.
+# rhp_fuzz(<name> SOURCES ... DEPS ... [SEEDS file-or-dir ...]): a libFuzzer
+# target. Without libFuzzer it links a small driver that replays every file of
+# tests/fuzz/corpus/<name>/ (and SEEDS: real files of the project, such as the
+# shipped scripts, used as seeds where they are rather than copied into the
+# corpus) so the seeds run in every CTest build and the target never rots.
 function(rhp_fuzz name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;SEEDS" ${ARGN})
   set(target fuzz_${name})
   add_executable(${target} ${ARG_SOURCES})
   target_compile_options(${target} PRIVATE ${RHP_WARNINGS})
@@ -64,12 +66,13 @@ function(rhp_fuzz name)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
     # A short coverage-guided run from the seeds; the corpus copy keeps the repo clean.
+    list(JOIN ARG_SEEDS " " seeds)
     add_test(NAME fuzz.${name}
-             COMMAND sh -c "rm -rf work && mkdir -p work && cp ${corpus}/* work/ 2>/dev/null; $<TARGET_FILE:${target}> -max_total_time=20 -max_len=65536 work"
+             COMMAND sh -c "rm -rf work && mkdir -p work && cp ${corpus}/* work/ 2>/dev/null; for s in ${seeds}; do if [ -d \"$s\" ]; then cp \"$s\"/* work/; else cp \"$s\" work/; fi; done; $<TARGET_FILE:${target}> -max_total_time=20 -max_len=65536 work"
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${target}.d)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${target}.d)
   else()
     target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
-    add_test(NAME fuzz.${name}.replay COMMAND ${target} ${corpus})
+    add_test(NAME fuzz.${name}.replay COMMAND ${target} ${corpus} ${ARG_SEEDS})
   endif()
 endfunction()

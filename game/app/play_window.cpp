@@ -142,6 +142,7 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
   std::deque<std::string> feedback;
   const std::size_t mental_count = s.behavior().mental_parameters().size();
   std::vector<rhp::Fixed> mental(mental_count);
+  game::ui::HudModel model;
   double accumulator = 0.0;
   auto previous = clock::now();
   std::int32_t finished_at = -1;
@@ -184,20 +185,26 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
     if (auto st = renderer.value().draw(context.value(), scene.value()->frame(camera)); !st.ok())
       std::fprintf(stderr, "rhp play: %s\n", st.error().message.c_str());
 
-    game::ui::HudModel model;
+    // The HUD's model lives across frames so its strings keep their storage.
     model.title = sim.scenario_info().name;
+    model.turn.clear();
+    model.participants.resize(n);
     for (std::size_t p = 0; p < n; ++p) {
       const int who = static_cast<int>(p);
       if (!sim.prompt_of(who).empty() && model.turn.empty())
         model.turn = sim.participants()[p].name + "'s turn";
-      model.participants.push_back({sim.participants()[p].name, sim.setup_participants()[p].pack,
-                                    last_action[p], static_cast<int>(sim.score(who)), who == local, false});
+      game::ui::HudParticipant& hp = model.participants[p];
+      hp.name = sim.participants()[p].name;
+      hp.pack = sim.setup_participants()[p].pack;
+      hp.last_action = last_action[p];
+      hp.score = static_cast<int>(sim.score(who));
+      hp.local = who == local;
     }
-    if (local >= 0) model.prompt = sim.prompt_of(local);
+    model.prompt = local >= 0 ? sim.prompt_of(local) : std::string();
     model.script_line = last_line(sim.screen_text());
     model.input_source = input.value().source();
     model.feedback.assign(feedback.begin(), feedback.end());
-    if (sim.finished()) model.result = sim.result();
+    model.result = sim.finished() ? sim.result() : std::string();
     context.value().bind_target();
     if (auto st = hud.value().draw(model, context.value().width(), context.value().height()); !st.ok())
       std::fprintf(stderr, "rhp play: %s\n", st.error().message.c_str());

@@ -110,13 +110,13 @@ void Sim::advance(std::int32_t tick, std::span<const Command> commands) {
   const std::size_t n = planners_.size();
 
   // Order by participant, keeping each participant's own order; cap and check.
-  std::vector<Command> ordered;
-  ordered.reserve(commands.size());
-  for (const Command& c : commands) ordered.push_back(c);
+  // The buffers are the sim's, reused every tick.
+  std::vector<Command>& ordered = ordered_;
+  ordered.assign(commands.begin(), commands.end());
   std::stable_sort(ordered.begin(), ordered.end(),
                    [](const Command& a, const Command& b) { return a.who < b.who; });
-  std::vector<Command> accepted;
-  accepted.reserve(ordered.size());
+  std::vector<Command>& accepted = accepted_;
+  accepted.clear();
   std::size_t run = 0;
   for (std::size_t i = 0; i < ordered.size(); ++i) {
     const Command& c = ordered[i];
@@ -152,7 +152,8 @@ void Sim::advance(std::int32_t tick, std::span<const Command> commands) {
     last_instructions_ += scenario_->last_instructions();
     if (finished_) return;
   }
-  std::vector<std::string> due;
+  std::vector<std::string>& due = due_;
+  due.clear();
   for (const auto& [name, at] : timers_)
     if (at == tick) due.push_back(name);
   std::erase_if(timers_, [tick](const auto& t) { return t.second == tick; });

@@ -154,6 +154,10 @@ class Sim final : private ScenarioEngine {
   std::vector<std::pair<std::string, std::int32_t>> timers_;  // (name, due tick), sorted by name
   std::vector<SimEvent> events_;
   std::uint64_t last_instructions_ = 0;
+  // Scratch of advance(), kept so a tick does not allocate; not state.
+  std::vector<Command> ordered_;
+  std::vector<Command> accepted_;
+  std::vector<std::string> due_;
 };
 
 }  // namespace game::sim

@@ -77,6 +77,14 @@ int channel_difference(const Image& a, const Image& b, int x, int y) {
   return std::abs(p.r - q.r) + std::abs(p.g - q.g) + std::abs(p.b - q.b);
 }
 
+// Pixels that differ by more than a little between the two images.
+int changed_pixels(const Image& a, const Image& b) {
+  int changed = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) changed += channel_difference(a, b, x, y) > 30;
+  return changed;
+}
+
 TEST_F(RenderScenes, HandsUpChangesThePictureAboveTheHipsOnly) {
   SceneSpec spec;
   spec.packs = {"human"};
@@ -113,10 +121,7 @@ TEST_F(RenderScenes, PointingRaisesTheRightArmTowardTheNextParticipant) {
   const Shot neutral = draw(spec);
   spec.action = "pointing";
   const Shot pointing = draw(spec);
-  int changed = 0;
-  for (int y = 0; y < 360; ++y)
-    for (int x = 0; x < 640; ++x) changed += channel_difference(neutral.image, pointing.image, x, y) > 30;
-  EXPECT_GT(changed, 300);
+  EXPECT_GT(changed_pixels(neutral.image, pointing.image), 300);
 }
 
 TEST_F(RenderScenes, FishAndHumanPacksLookDifferent) {
@@ -126,14 +131,13 @@ TEST_F(RenderScenes, FishAndHumanPacksLookDifferent) {
   const Shot human = draw(spec);
   spec.site_override = "fish";  // this site shows everyone as fish
   const Shot fish = draw(spec);
-  int changed = 0, orange = 0;
+  int orange = 0;
   for (int y = 0; y < 360; ++y)
     for (int x = 0; x < 640; ++x) {
-      changed += channel_difference(human.image, fish.image, x, y) > 30;
       const auto p = fish.image.at(x, y);
       orange += p.r > 180 && p.g > 60 && p.g < 170 && p.b < 80;
     }
-  EXPECT_GT(changed, 2000);
+  EXPECT_GT(changed_pixels(human.image, fish.image), 2000);
   EXPECT_GT(orange, 100) << "an anemone fish is orange";
 }
 
