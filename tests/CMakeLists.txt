@@ -5,7 +5,7 @@ foreach(module core body json symbol behavior motion figure)
   endif()
 endforeach()
 # Tests of game/ and tools/ parts, mirroring their folders.
-foreach(dir game/sim game/render game/present game/ui game/app tools/packgen)
+foreach(dir net game/sim game/render game/present game/ui game/app tools/packgen)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
