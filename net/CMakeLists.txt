@@ -5,6 +5,6 @@ pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 rhp_module(net
-  SOURCES transport.cpp
+  SOURCES transport.cpp wire.cpp loopback.cpp lockstep.cpp
   DEPS rhp::core
   PRIVATE_DEPS PkgConfig::ENET PkgConfig::SODIUM)

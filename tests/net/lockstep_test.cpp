@@ -1,0 +1,234 @@
+#include "net/lockstep.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "net/loopback.h"
+#include "rhp/core/binary.h"
+
+namespace rhp::net {
+namespace {
+
+// A world whose state is a hash chain of every command it ran, so any
+// difference in what ran, when, or in what order shows in its checksum.
+class ChainWorld final : public World {
+ public:
+  std::int32_t tick() const override { return tick_; }
+  void advance(std::int32_t tick, std::span<const TurnCommand> commands) override {
+    EXPECT_EQ(tick, tick_ + 1);
+    tick_ = tick;
+    for (const auto& c : commands) {
+      hash_ = hash_ * 1099511628211ULL + static_cast<std::uint64_t>(tick) * 31 + c.seat;
+      for (auto b : c.bytes.span()) hash_ = hash_ * 1099511628211ULL + b;
+      ran.push_back(c);
+    }
+  }
+  Status save(std::vector<std::uint8_t>& out) const override {
+    BinaryWriter w(out);
+    w.i32(tick_);
+    w.u64(hash_);
+    return {};
+  }
+  Status load(std::span<const std::uint8_t> state) override {
+    BinaryReader r(state, "chain world");
+    const std::int32_t t = r.i32();
+    const std::uint64_t h = r.u64();
+    if (auto st = r.finish(); !st.ok()) return st;
+    tick_ = t;
+    hash_ = h;
+    return {};
+  }
+  std::uint64_t checksum() const override { return hash_ ^ static_cast<std::uint64_t>(tick_); }
+  bool finished() const override { return false; }
+
+  void corrupt() { hash_ ^= 0x5a5a; }
+  std::vector<TurnCommand> ran;
+
+ private:
+  std::int32_t tick_ = 0;
+  std::uint64_t hash_ = 1469598103934665603ULL;
+};
+
+Fingerprint fingerprint() { return {"test-build", 1, 2, 3}; }
+
+struct Room {
+  explicit Room(int players, std::int32_t end_tick = 300) {
+    HostConfig hc;
+    hc.setup = {"chain", static_cast<std::uint8_t>(players), 7, end_tick};
+    hc.fingerprint = fingerprint();
+    host_transport = network.listen();
+    host = std::make_unique<LockstepHost>(hc, *host_transport, host_world, clock());
+  }
+  Clock clock() {
+    return [this] { return now_us; };
+  }
+  // Adds a site asking for `seat`; it runs its own ChainWorld.
+  LockstepSite& add_site(std::int8_t seat, Fingerprint fp = fingerprint()) {
+    auto& s = sites.emplace_back(std::make_unique<SiteSlot>());
+    s->transport = network.connect();
+    SiteConfig sc;
+    sc.build = fp.build;
+    sc.seats = {seat};
+    SiteSlot* slot = s.get();
+    s->site = std::make_unique<LockstepSite>(
+        sc, *s->transport,
+        [slot, fp](const Welcome&) -> Expected<OpenedGame> { return OpenedGame{&slot->world, fp}; }, clock());
+    return *s->site;
+  }
+  void step(int n = 1) {
+    for (int i = 0; i < n; ++i) {
+      now_us += kTickUs;
+      host->update();
+      for (auto& s : sites)
+        if (s->site) s->site->update();
+    }
+  }
+
+  struct SiteSlot {
+    std::unique_ptr<Transport> transport;
+    ChainWorld world;
+    std::unique_ptr<LockstepSite> site;
+  };
+  std::int64_t now_us = 0;
+  LoopbackNetwork network;
+  std::unique_ptr<Transport> host_transport;
+  ChainWorld host_world;
+  std::unique_ptr<LockstepHost> host;
+  std::vector<std::unique_ptr<SiteSlot>> sites;
+};
+
+const std::uint8_t kWave[] = {1, 2, 3};
+
+TEST(Lockstep, EverySiteRunsTheSameCommandsOnTheSameTicks) {
+  Room room(3);
+  for (int s = 0; s < 3; ++s) room.add_site(static_cast<std::int8_t>(s));
+  room.step(5);
+  ASSERT_TRUE(room.host->started());
+  for (int t = 0; t < 200; ++t) {
+    if (t % 7 == 0) room.sites[static_cast<std::size_t>(t % 3)]->site->submit(static_cast<std::uint8_t>(t % 3), kWave);
+    room.step();
+  }
+  room.step(150);
+  ASSERT_TRUE(room.host->done());
+  EXPECT_EQ(room.host_world.tick(), 300);
+  EXPECT_EQ(room.host_world.ran.size(), 29u);
+  for (auto& s : room.sites) {
+    EXPECT_EQ(s->site->phase(), LockstepSite::Phase::finished);
+    EXPECT_EQ(s->world.tick(), 300);
+    EXPECT_EQ(s->world.checksum(), room.host_world.checksum());
+    EXPECT_EQ(s->world.ran, room.host_world.ran);
+  }
+  EXPECT_EQ(room.host->stats().desyncs, 0u);
+}
+
+TEST(Lockstep, ACommandRunsInputDelayTicksAfterTheHostGetsIt) {
+  Room room(1);
+  auto& site = room.add_site(0);
+  room.step(10);
+  ASSERT_EQ(site.phase(), LockstepSite::Phase::playing);
+  site.submit(0, kWave);
+  const std::int32_t host_now = room.host->stats().now_tick;
+  room.step(5);
+  ASSERT_EQ(room.host_world.ran.size(), 1u);
+  // Sent at the site's update of the next step, taken in by the host one step later.
+  EXPECT_EQ(room.host_world.ran[0].tick, host_now + 2 + room.host->stats().input_delay);
+}
+
+TEST(Lockstep, ASiteCannotSendForAnotherSeat) {
+  Room room(2);
+  auto& a = room.add_site(0);
+  room.add_site(1);
+  room.step(5);
+  a.submit(1, kWave);  // seat 1 is not a's
+  a.submit(0, kWave);
+  room.step(10);
+  EXPECT_EQ(room.host->stats().foreign_seat, 1u);
+  ASSERT_EQ(room.host_world.ran.size(), 1u);
+  EXPECT_EQ(room.host_world.ran[0].seat, 0);
+}
+
+TEST(Lockstep, ATakenSeatIsRefusedWithAMessage) {
+  Room room(2);
+  room.add_site(0);
+  auto& b = room.add_site(0);
+  room.step(4);
+  EXPECT_EQ(b.phase(), LockstepSite::Phase::refused);
+  EXPECT_EQ(b.reason(), "the host refused: seat 0 is taken");
+  auto& c = room.add_site(5);
+  room.step(4);
+  EXPECT_EQ(c.reason(), "the host refused: seat 5 is not in this game (seats 0-1)");
+}
+
+TEST(Lockstep, TheVersionGateSaysWhatDiffers) {
+  Room room(2);
+  Fingerprint other = fingerprint();
+  other.behavior = 0xab;
+  auto& s = room.add_site(0, other);
+  room.step(4);
+  EXPECT_EQ(s.phase(), LockstepSite::Phase::refused);
+  EXPECT_EQ(s.reason(),
+            "the host refused: version gate: behavior model: host 0000000000000002, here 00000000000000ab");
+  Fingerprint build = fingerprint();
+  build.build = "other-build";
+  auto& t = room.add_site(1, build);
+  room.step(4);
+  EXPECT_EQ(t.reason(), "the host refused: version gate: engine build: host test-build, here other-build");
+  EXPECT_FALSE(room.host->started());
+}
+
+TEST(Lockstep, ALateSiteGetsASnapshotAndMatches) {
+  Room room(2, 900);
+  room.add_site(0);
+  room.add_site(1);
+  room.step(5);
+  for (int t = 0; t < 300; ++t) {
+    if (t % 5 == 0) room.sites[0]->site->submit(0, kWave);
+    room.step();
+  }
+  // Seat 1 leaves and comes back with a fresh world.
+  room.sites[1]->site.reset();
+  room.sites[1]->transport.reset();
+  room.step(3);
+  EXPECT_EQ(room.host->stats().seats_taken, 1);
+  auto& back = room.add_site(1);
+  room.step(200);
+  EXPECT_EQ(back.phase(), LockstepSite::Phase::playing);
+  room.step(500);
+  EXPECT_EQ(room.sites.back()->world.checksum(), room.host_world.checksum());
+  EXPECT_EQ(room.sites[0]->world.checksum(), room.host_world.checksum());
+  EXPECT_GE(room.host->stats().snapshots_sent, 3u);
+}
+
+TEST(Lockstep, ADivergedSiteIsDetectedReloadedAndBackInStep) {
+  Room room(3, 600);
+  for (int s = 0; s < 3; ++s) room.add_site(static_cast<std::int8_t>(s));
+  room.step(100);
+  room.sites[2]->world.corrupt();
+  room.step(100);
+  const HostStats hs = room.host->stats();
+  EXPECT_EQ(hs.desyncs, 1u);
+  EXPECT_EQ(hs.resyncs_confirmed, 1u);
+  EXPECT_GT(hs.last_recovery_ticks, 0);
+  EXPECT_LE(hs.last_recovery_ticks, 2 * kChecksumInterval);
+  EXPECT_EQ(room.sites[2]->site->stats().resyncs, 1u);
+  room.step(450);
+  ASSERT_TRUE(room.host->done());
+  for (auto& s : room.sites) EXPECT_EQ(s->world.checksum(), room.host_world.checksum());
+}
+
+TEST(Lockstep, GarbageFromASiteIsCountedAndTheGameGoesOn) {
+  Room room(1);
+  room.add_site(0);
+  room.step(5);
+  const std::uint8_t garbage[] = {kWireVersion, 200, 1, 2};
+  room.sites[0]->transport->send(0, Channel::control, garbage);
+  const std::uint8_t old_version[] = {0, 2};
+  room.sites[0]->transport->send(0, Channel::control, old_version);
+  room.step(400);
+  EXPECT_EQ(room.host->stats().malformed, 2u);
+  EXPECT_TRUE(room.host->done());
+}
+
+}  // namespace
+}  // namespace rhp::net
