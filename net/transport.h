@@ -49,6 +49,8 @@ struct TransportCounters {
   std::uint64_t datagrams_dropped = 0;  // from addresses without a handshake, bad seals, replays
   std::uint64_t handshakes_refused = 0;  // wrong room code, malformed, rate-limited
   std::uint64_t messages_refused = 0;   // send() of an oversized message or to an unknown peer
+  std::uint64_t wire_bytes_sent = 0;     // every datagram, protocol headers and handshakes included
+  std::uint64_t wire_bytes_received = 0;
 };
 
 class Transport {

@@ -91,6 +91,9 @@ struct Encoder {
     w.u8(m.setup.players);
     w.u64(m.setup.seed);
     w.i32(m.setup.end_tick);
+    RHP_ASSERT(m.setup.packs.size() <= kMaxSeats, "wire: welcome names too many packs");
+    w.varuint(m.setup.packs.size());
+    for (const auto& pack : m.setup.packs) put_text(w, pack);
     put_fingerprint(w, m.host);
   }
   void operator()(const Ready& m) {
@@ -186,6 +189,8 @@ Expected<Message> decode_body(Type type, BinaryReader& r) {
       if (m.setup.players > kMaxSeats) r.fail("players over " + std::to_string(kMaxSeats));
       m.setup.seed = r.u64();
       m.setup.end_tick = r.i32();
+      const std::uint32_t packs = r.count(kMaxSeats, "packs");
+      for (std::uint32_t i = 0; i < packs && r.ok(); ++i) m.setup.packs.push_back(get_text(r, "pack"));
       m.host = get_fingerprint(r);
       return Message{std::move(m)};
     }

@@ -55,6 +55,7 @@ struct GameSetup {
   std::uint8_t players = 0;
   std::uint64_t seed = 0;
   std::int32_t end_tick = 0;  // the host stops the game here at the latest
+  std::vector<std::string> packs;  // avatar packs the participants declare, cycled
   friend bool operator==(const GameSetup&, const GameSetup&) = default;
 };
 struct Fingerprint {

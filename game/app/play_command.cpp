@@ -8,35 +8,56 @@
 #include "game/app/commands.h"
 #include "game/app/play_session.h"
 #include "game/app/site_assets.h"
+#include "game/app/lockstep_game.h"
+#include "net/loopback.h"
 
 namespace rhp::app {
 
 int run_play_headless(const PlayOptions& o, const SiteModels& models) {
-  auto session = PlaySession::create(o, models, -1);
-  if (!session.ok()) {
-    std::fprintf(stderr, "rhp play: %s\n", session.error().message.c_str());
+  // The host and the one site of a local game, in this process over the
+  // loopback: the same lockstep path as a game across sites. Headless it runs
+  // on a virtual clock, one tick per step, as fast as the machine goes.
+  auto hw = host_world(o, models);
+  if (!hw.ok()) {
+    std::fprintf(stderr, "rhp play: %s\n", hw.error().message.c_str());
     return 1;
   }
-  PlaySession& s = *session.value();
-  const auto& info = s.sim().scenario_info();
-  std::printf("rhp play: %s, %d participants (all bots), seed %llu, bot errors %d/1000\n", info.name.c_str(),
-              o.players, static_cast<unsigned long long>(o.seed), o.bot_error_per_mille);
-  s.print_tick(stdout);
-  const std::int32_t last = o.max_seconds * game::sim::kTicksPerSecond;
-  while (!s.sim().finished() && s.sim().tick() < last) {
-    s.step();
-    s.print_tick(stdout);
-    if (o.checksums && s.sim().tick() % game::sim::kTicksPerSecond == 0)
-      std::printf("tick %5d  checksum  %016llx\n", s.sim().tick(),
-                  static_cast<unsigned long long>(s.sim().checksum()));
+  std::int64_t now_us = 0;
+  const net::Clock clock = [&now_us] { return now_us; };
+  net::LoopbackNetwork network;
+  auto host_end = network.listen();
+  auto site_end = network.connect();
+  net::HostConfig hc;
+  hc.setup = game_setup(o);
+  hc.fingerprint = hw.value()->session().fingerprint();
+  net::LockstepHost host(hc, *host_end, *hw.value(), clock);
+
+  SiteGame::Config gc;
+  gc.options = o;
+  char header[256];
+  std::snprintf(header, sizeof header, "rhp play: %s, %d participants (all bots), seed %llu, bot errors %d/1000",
+                hw.value()->session().sim().scenario_info().name.c_str(), o.players,
+                static_cast<unsigned long long>(o.seed), o.bot_error_per_mille);
+  gc.header = header;
+  SiteGame game(gc, models);
+  net::SiteConfig sc;
+  sc.build = build_id();
+  sc.name = "local";
+  for (int i = 0; i < o.players; ++i) sc.seats.push_back(static_cast<std::int8_t>(i));
+  net::LockstepSite site(sc, *site_end, game.opener(), clock);
+  game.attach(site);
+  while (site.phase() != net::LockstepSite::Phase::finished && site.phase() != net::LockstepSite::Phase::refused &&
+         site.phase() != net::LockstepSite::Phase::lost) {
+    now_us += net::kTickUs;
+    host.update();
+    site.update();
   }
-  const bool script_failed = s.sim().result().rfind("stopped by a script error", 0) == 0;
-  if (!s.sim().finished())
-    std::printf("result: not finished after %d s\n", o.max_seconds);
-  else
-    std::printf("result: %s\n", s.sim().result().c_str());
-  std::printf("ticks: %d, checksum: %016llx\n", s.sim().tick(),
-              static_cast<unsigned long long>(s.sim().checksum()));
+  if (site.phase() != net::LockstepSite::Phase::finished) {
+    std::fprintf(stderr, "rhp play: %s\n", site.reason().c_str());
+    return 1;
+  }
+  game.print_result(stdout);
+  const bool script_failed = game.world()->session().sim().result().rfind("stopped by a script error", 0) == 0;
   return script_failed ? 1 : 0;
 }
 

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "rhp/core/binary.h"
 #include "rhp/symbol/symbol.h"
 #include "rhp/symbol/transfer_rules.h"
 
@@ -33,12 +34,27 @@ std::string seat_name(bool lesson, int i) {
   return "P" + std::to_string(i + 1);
 }
 
+std::uint64_t file_hash_of_text(const std::string& text) {
+  return rhp::checksum({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+}
+
+// 0 for a file that cannot be read: the gate then compares "missing" with what the other side has.
+std::uint64_t file_hash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return 0;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return file_hash_of_text(ss.str());
+}
+
 std::string one_line(std::string s) {
   for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos;) s.replace(i, 1, " / ");
   return s;
 }
 
 }  // namespace
+
+std::string build_id() { return RHP_BUILD_ID; }
 
 std::string script_dir() {
   if (const char* dir = std::getenv("RHP_SCRIPTS"); dir != nullptr && dir[0] != '\0') return dir;
@@ -77,6 +93,15 @@ Expected<ScenarioSource> load_scenario_source(const std::string& scenario) {
 
 Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o, const SiteModels& models,
                                                            int local_seat) {
+  std::vector<int> bot_seats;
+  const int bots = o.bots < 0 ? o.players - (local_seat >= 0 ? 1 : 0) : o.bots;
+  for (int i = 0; i < o.players && static_cast<int>(bot_seats.size()) < bots; ++i)
+    if (i != local_seat) bot_seats.push_back(i);
+  return create(o, models, local_seat, bot_seats);
+}
+
+Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o, const SiteModels& models,
+                                                           int local_seat, const std::vector<int>& bot_seats) {
   auto source = load_scenario_source(o.scenario);
   if (!source.ok()) return source.error();
   const bool lesson = o.scenario.rfind("lesson:", 0) == 0;
@@ -97,13 +122,18 @@ Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o,
   if (!sim.ok()) return sim.error();
   std::unique_ptr<PlaySession> s(new PlaySession());
   s->behavior_ = models.behavior;
+  s->fingerprint_.build = build_id();
+  s->fingerprint_.scenario = file_hash_of_text(setup.scenario_source);
+  s->fingerprint_.behavior = file_hash(asset_dir() + "/behavior/default.json");
   // The scenario chooses the situation's behavior model and transfer rules.
   const game::sim::ScenarioInfo info = sim.value()->scenario_info();
   if (!info.behavior.empty() && info.behavior != "default") {
     if (info.behavior.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
       return fail(setup.scenario_name + ": behavior \"" + info.behavior +
                   "\" is not a model name (a-z 0-9 _ -)");
-    auto chosen = behavior::load_behavior_model(asset_dir() + "/behavior/" + info.behavior + ".json");
+    const std::string behavior_path = asset_dir() + "/behavior/" + info.behavior + ".json";
+    auto chosen = behavior::load_behavior_model(behavior_path);
+    s->fingerprint_.behavior = file_hash(behavior_path);
     if (!chosen.ok()) return fail(setup.scenario_name + ": its behavior model: " + chosen.error().message);
     s->behavior_ = std::make_shared<const behavior::BehaviorModel>(std::move(chosen).value());
     setup.behavior = s->behavior_.get();
@@ -112,6 +142,7 @@ Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o,
   }
   if (!info.transfer_rules.empty()) {
     const std::string rules_path = asset_dir() + "/transfer_rules/default.json";
+    s->fingerprint_.rules = file_hash(rules_path);
     auto rules = symbol::load_transfer_rules(rules_path);
     if (!rules.ok()) return rules.error();
     if (rules.value().situation(info.transfer_rules) == nullptr) {
@@ -123,25 +154,41 @@ Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o,
   }
   s->sim_ = std::move(sim).value();
   s->local_seat_ = local_seat;
-  const int bots = o.bots < 0 ? o.players - (local_seat >= 0 ? 1 : 0) : o.bots;
-  for (int i = 0, made = 0; i < o.players && made < bots; ++i) {
-    if (i == local_seat) continue;
+  for (const int i : bot_seats) {
+    if (i < 0 || i >= o.players) continue;
     game::bots::BotConfig c;
     c.seed = o.seed;
     c.error_per_mille = o.bot_error_per_mille;
     c.reaction_ticks = o.bot_reaction_ticks;
     s->bots_.emplace_back(i, c);
-    ++made;
   }
   return s;
 }
 
 void PlaySession::step(const std::vector<game::sim::Command>& local) {
-  for (auto& b : bots_) b.observe(*sim_);
-  commands_ = local;
+  std::vector<game::sim::Command> commands = local;
+  bot_commands(commands);
+  execute(sim_->tick() + 1, std::move(commands));
+}
+
+void PlaySession::bot_commands(std::vector<game::sim::Command>& out) {
   const std::int32_t next = sim_->tick() + 1;
-  for (auto& b : bots_) b.commands_for(next, commands_);
-  sim_->advance(next, commands_);
+  for (auto& b : bots_) {
+    b.observe(*sim_);
+    b.commands_for(next, out);
+  }
+}
+
+void PlaySession::execute(std::int32_t tick, std::vector<game::sim::Command> commands, std::size_t shown) {
+  commands_ = std::move(commands);
+  sim_->advance(tick, commands_);
+  if (shown < commands_.size()) commands_.resize(shown);
+}
+
+Status PlaySession::load(std::span<const std::uint8_t> state) {
+  if (auto st = sim_->load(state); !st.ok()) return st;
+  commands_.clear();
+  return {};
 }
 
 std::string PlaySession::participant_name(int who) const {

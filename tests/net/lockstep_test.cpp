@@ -55,7 +55,7 @@ Fingerprint fingerprint() { return {"test-build", 1, 2, 3}; }
 struct Room {
   explicit Room(int players, std::int32_t end_tick = 300) {
     HostConfig hc;
-    hc.setup = {"chain", static_cast<std::uint8_t>(players), 7, end_tick};
+    hc.setup = {"chain", static_cast<std::uint8_t>(players), 7, end_tick, {}};
     hc.fingerprint = fingerprint();
     host_transport = network.listen();
     host = std::make_unique<LockstepHost>(hc, *host_transport, host_world, clock());

@@ -1,0 +1,142 @@
+#include "game/app/lockstep_game.h"
+
+#include <cinttypes>
+
+#include "rhp/core/binary.h"
+#include "rhp/symbol/codec.h"
+
+namespace rhp::app {
+
+net::GameSetup game_setup(const PlayOptions& o) {
+  net::GameSetup g;
+  g.scenario = o.scenario;
+  g.players = static_cast<std::uint8_t>(o.players);
+  g.seed = o.seed;
+  g.end_tick = o.max_seconds * game::sim::kTicksPerSecond;
+  g.packs = o.packs;
+  return g;
+}
+
+PlayOptions site_options(const net::GameSetup& setup, const PlayOptions& site) {
+  PlayOptions o = site;
+  o.scenario = setup.scenario;
+  o.players = setup.players;
+  o.seed = setup.seed;
+  o.max_seconds = setup.end_tick / game::sim::kTicksPerSecond;
+  o.packs = setup.packs;
+  return o;
+}
+
+net::CommandBytes encode_command(const symbol::Symbol& s) {
+  std::vector<std::uint8_t> bytes;
+  BinaryWriter w(bytes);
+  symbol::encode_symbols({&s, 1}, w);
+  return net::CommandBytes::of(bytes);
+}
+
+void SimWorld::advance(std::int32_t tick, std::span<const net::TurnCommand> commands) {
+  commands_.clear();
+  symbol::SymbolList symbols;
+  for (const auto& c : commands) {
+    // Every site gets the same bytes, so every site drops the same bad ones.
+    if (auto st = symbol::decode_symbols(c.bytes.span(), symbols); !st.ok()) {
+      if (transcript_ != nullptr && tick > printed_)
+        std::fprintf(transcript_, "tick %5d  %-9s %s: %s\n", tick, "dropped",
+                     session_->participant_name(c.seat).c_str(), st.error().message.c_str());
+      continue;
+    }
+    for (const auto& s : symbols) commands_.push_back({c.seat, s});
+  }
+  const std::size_t shown = commands_.size();
+  if (tick == desync_tick_) {
+    symbol::Symbol extra;
+    extra.label = symbol::Label::hands_up;
+    commands_.push_back({static_cast<symbol::ParticipantId>(desync_seat_), extra});
+  }
+  session_->execute(tick, commands_, shown);
+  if (transcript_ != nullptr && tick > printed_) {
+    session_->print_tick(transcript_);
+    if (checksum_lines_ && tick % game::sim::kTicksPerSecond == 0)
+      std::fprintf(transcript_, "tick %5d  checksum  %016llx\n", tick,
+                   static_cast<unsigned long long>(session_->sim().checksum()));
+    printed_ = tick;
+  }
+  if (after_tick) after_tick(tick);
+}
+
+net::OpenGame SiteGame::opener() {
+  return [this](const net::Welcome& w) -> Expected<net::OpenedGame> {
+    const PlayOptions o = site_options(w.setup, config_.options);
+    std::vector<int> bots;
+    if (config_.bots_play_my_seats)
+      for (auto seat : w.seats) bots.push_back(seat);
+    const int local = config_.bots_play_my_seats || w.seats.empty() ? -1 : w.seats.front();
+    auto session = PlaySession::create(o, models_, local, bots);
+    if (!session.ok()) return session.error();
+    world_ = std::make_unique<SimWorld>(std::move(session).value());
+    world_->set_transcript(config_.transcript, config_.options.checksums);
+    if (config_.inject_desync_at >= 0 && !w.seats.empty())
+      world_->inject_desync_at(config_.inject_desync_at, w.seats.front());
+    world_->after_tick = [this](std::int32_t) {
+      if (site_ == nullptr) return;
+      scratch_.clear();
+      world_->session().bot_commands(scratch_);
+      for (const auto& c : scratch_) site_->submit(static_cast<std::uint8_t>(c.who), encode_command(c.symbol).span());
+    };
+    if (config_.transcript != nullptr) {
+      if (!config_.header.empty()) std::fprintf(config_.transcript, "%s\n", config_.header.c_str());
+      world_->session().print_tick(config_.transcript);
+    }
+    return net::OpenedGame{world_.get(), world_->session().fingerprint()};
+  };
+}
+
+void SiteGame::submit(int seat, const symbol::Symbol& s) {
+  if (site_ != nullptr) site_->submit(static_cast<std::uint8_t>(seat), encode_command(s).span());
+}
+
+void SiteGame::print_result(std::FILE* out) const {
+  if (!world_) return;
+  const auto& sim = world_->session().sim();
+  if (!sim.finished())
+    std::fprintf(out, "result: not finished after %d s\n", sim.tick() / game::sim::kTicksPerSecond);
+  else
+    std::fprintf(out, "result: %s\n", sim.result().c_str());
+  std::fprintf(out, "ticks: %d, checksum: %016llx\n", sim.tick(), static_cast<unsigned long long>(sim.checksum()));
+}
+
+Expected<std::unique_ptr<SimWorld>> host_world(const PlayOptions& o, const SiteModels& models) {
+  auto session = PlaySession::create(o, models, -1, {});
+  if (!session.ok()) return session.error();
+  return std::make_unique<SimWorld>(std::move(session).value());
+}
+
+std::string stats_line(const net::SiteStats& s, double seconds) {
+  const double t = seconds > 0.0 ? seconds : 1.0;
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "net: rtt %d ms (jitter %d), input delay %d ticks, play-out lag %d, ticks behind %d, "
+                "up %.0f B/s, down %.0f B/s, dropped %" PRIu64 ", resyncs %" PRIu64
+                ", command delay median %.0f ms p95 %.0f ms (%zu)",
+                s.rtt_ms, s.jitter_ms, s.input_delay, s.playout_lag, s.ticks_behind,
+                static_cast<double>(s.bytes_sent) / t, static_cast<double>(s.bytes_received) / t,
+                s.malformed + s.unexpected, s.resyncs, s.command_delay_ms.median, s.command_delay_ms.p95,
+                s.command_delay_ms.samples);
+  return line;
+}
+
+std::string stats_line(const net::HostStats& s, double seconds) {
+  const double t = seconds > 0.0 ? seconds : 1.0;
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "net host: %d sites, %d seats, tick %d (closed %d), input delay %d, out %.0f B/s, in %.0f B/s, "
+                "dropped %" PRIu64 " (malformed %" PRIu64 ", foreign seat %" PRIu64 ", out of order %" PRIu64
+                "), refused %" PRIu64 ", desyncs %" PRIu64 ", recovered %" PRIu64,
+                s.sites, s.seats_taken, s.now_tick, s.closed_tick, s.input_delay,
+                static_cast<double>(s.bytes_sent) / t, static_cast<double>(s.bytes_received) / t,
+                s.malformed + s.foreign_seat + s.out_of_order + s.unexpected, s.malformed, s.foreign_seat,
+                s.out_of_order, s.refused, s.desyncs, s.resyncs_confirmed);
+  return line;
+}
+
+}  // namespace rhp::app
