@@ -42,7 +42,7 @@ bool AdmissionGate::allow_knock(Address from, std::int64_t now_ms) {
   TokenBucket bucket = known ? *known : TokenBucket::full(limits_.knock_burst, now_ms);
   bucket.refill(now_ms, limits_.knock_burst, limits_.knocks_per_second);
   if (!bucket.has_token()) {
-    *known = bucket;  // an unknown address starts full, so `known` is set here
+    if (known) *known = bucket;  // an unknown address starts full and never gets here
     ++counters_.knocks_rate_limited;
     return false;
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "rhp/core/assert.h"
 
@@ -311,8 +312,25 @@ SealedChannel::SealedChannel(const SessionKeys& keys) : keys_(keys) { ensure_sod
 
 SealedChannel::~SealedChannel() { sodium_memzero(&keys_, sizeof keys_); }
 
+SealedChannel::SealedChannel(SealedChannel&& other) noexcept { *this = std::move(other); }
+
+SealedChannel& SealedChannel::operator=(SealedChannel&& other) noexcept {
+  if (this != &other) {
+    keys_ = other.keys_;
+    tx_counter_ = other.tx_counter_;
+    rx_newest_ = other.rx_newest_;
+    rx_window_ = other.rx_window_;
+    replays_refused_ = other.replays_refused_;
+    forgeries_refused_ = other.forgeries_refused_;
+    sodium_memzero(&other.keys_, sizeof other.keys_);
+    other.tx_counter_ = 0;  // seal() asserts: the moved-to channel owns the counters now
+  }
+  return *this;
+}
+
 void SealedChannel::seal(std::span<const std::uint8_t> plain, std::vector<std::uint8_t>& out) {
-  RHP_ASSERT(tx_counter_ != 0, "SealedChannel: 2^64 messages sealed under one key");
+  RHP_ASSERT(tx_counter_ != 0,
+             "SealedChannel: seal() on a moved-from channel, or 2^64 messages under one key");
   const std::uint64_t counter = tx_counter_++;
   out.resize(kSealCounterBytes + plain.size() + kSealTagBytes);
   for (std::size_t i = 0; i < kSealCounterBytes; ++i) out[i] = static_cast<std::uint8_t>(counter >> (8 * i));

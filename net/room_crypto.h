@@ -132,6 +132,11 @@ class SealedChannel {
  public:
   explicit SealedChannel(const SessionKeys& keys);
   ~SealedChannel();
+  // Movable, so a transport can keep one per peer in a container; not
+  // copyable, since two copies would seal under the same nonces. A moved-from
+  // channel has no keys and asserts if it is asked to seal.
+  SealedChannel(SealedChannel&& other) noexcept;
+  SealedChannel& operator=(SealedChannel&& other) noexcept;
   SealedChannel(const SealedChannel&) = delete;
   SealedChannel& operator=(const SealedChannel&) = delete;
 

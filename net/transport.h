@@ -19,9 +19,9 @@ using PeerId = std::uint32_t;
 // Channels are planned so a snapshot transfer never stalls turn traffic: each
 // reliable channel is its own ordered queue.
 enum class Channel : std::uint8_t {
-  control = 0,      // reliable, ordered: join, inputs, turn bundles, checksums
-  snapshot = 1,     // reliable, ordered, a queue of its own: state transfers
-  unreliable = 2,   // may be lost, duplicated or reordered: pings, pongs
+  control = 0,     // reliable, ordered: join, inputs, turn bundles, checksums
+  snapshot = 1,    // reliable, ordered, a queue of its own: state transfers
+  unreliable = 2,  // may be lost, duplicated or reordered: pings, pongs
 };
 inline constexpr std::size_t kChannelCount = 3;
 constexpr bool is_reliable(Channel c) { return c != Channel::unreliable; }
@@ -46,9 +46,9 @@ struct LinkStats {
 
 // Traffic a transport refused before it reached the session.
 struct TransportCounters {
-  std::uint64_t datagrams_dropped = 0;  // from addresses without a handshake, bad seals, replays
+  std::uint64_t datagrams_dropped = 0;   // from addresses without a handshake, bad seals, replays
   std::uint64_t handshakes_refused = 0;  // wrong room code, malformed, rate-limited
-  std::uint64_t messages_refused = 0;   // send() of an oversized message or to an unknown peer
+  std::uint64_t messages_refused = 0;    // send() of an oversized message or to an unknown peer
 };
 
 class Transport {

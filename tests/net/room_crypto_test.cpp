@@ -278,7 +278,7 @@ TEST(Handshake, EveryFlippedProofByteIsRefused) {
   }
 }
 
-TEST(Handshake, FlippedKnockGivesKeysThatDoNotMatch) {
+TEST(Handshake, KnockChangedOnTheWayFailsAtTheChallengeMac) {
   // The host cannot check a knock, but the challenge MAC covers it: a knock
   // changed on the way makes the client refuse the challenge.
   ClientHandshake client(room_a());
@@ -495,6 +495,24 @@ TEST(SealedChannel, ChannelsOfAnotherSessionDoNotOpen) {
   Bytes sealed, plain;
   one.client.seal(text("inputs"), sealed);
   EXPECT_FALSE(two.host.open(sealed, plain).ok());
+}
+
+TEST(SealedChannel, MovedChannelKeepsItsCounters) {
+  ChannelPair p;
+  Bytes sealed, plain;
+  p.client.seal(text("one"), sealed);
+  SealedChannel moved(std::move(p.client));
+  moved.seal(text("two"), sealed);
+  EXPECT_EQ(sealed[0], 2);
+  ASSERT_TRUE(p.host.open(sealed, plain).ok());
+  EXPECT_EQ(plain, text("two"));
+}
+
+TEST(SealedChannelDeathTest, MovedFromChannelRefusesToSeal) {
+  ChannelPair p;
+  SealedChannel moved(std::move(p.client));
+  Bytes sealed;
+  EXPECT_DEATH(p.client.seal(text("x"), sealed), "seal\\(\\) on a moved-from channel");
 }
 
 }  // namespace
