@@ -3,9 +3,10 @@
 # It carries command bytes it does not interpret (ARCHITECTURE.md).
 pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(Threads REQUIRED)  # the UDP conditioner's proxy thread
 
 rhp_module(net
   SOURCES transport.cpp
-    conditioner.cpp
+    conditioner.cpp udp_conditioner.cpp
   DEPS rhp::core
-  PRIVATE_DEPS PkgConfig::ENET PkgConfig::SODIUM)
+  PRIVATE_DEPS PkgConfig::ENET PkgConfig::SODIUM Threads::Threads)
