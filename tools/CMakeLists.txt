@@ -6,3 +6,4 @@ target_link_libraries(rhp_bench PUBLIC game::present rhp::behavior rhp::motion r
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/packgen/CMakeLists.txt)
   add_subdirectory(packgen)
 endif()
+add_subdirectory(netcond)
