@@ -252,8 +252,9 @@ struct UdpConditioner::Impl {
 
   void expire_idle(std::int64_t now, bool force) {
     if (!force && now < next_expiry_check_us) return;
-    next_expiry_check_us = now + 1'000'000;
     const std::int64_t idle_us = std::int64_t{config.client_idle_timeout_ms} * 1000;
+    // Once a second is plenty for a timeout of a minute, and short timeouts still work.
+    next_expiry_check_us = now + std::clamp<std::int64_t>(idle_us, 1000, 1'000'000);
     for (auto it = clients.begin(); it != clients.end();) {
       if (now - it->second.last_heard_us >= idle_us) {
         ::close(it->second.upstream_fd);

@@ -218,6 +218,39 @@ TEST(UdpConditioner, RefusesClientsOverTheLimit) {
   EXPECT_EQ((*proxy)->stats().clients, 1u);
 }
 
+TEST(UdpConditioner, NewFaultsTakeEffectOnTheNextDatagram) {
+  TestSocket target;
+  TestSocket client;
+  auto proxy = start_in_front_of(target, FaultModel{0, 0, 1000, 0, 0}, FaultModel{});
+  ASSERT_NE(proxy, nullptr);
+  client.send_to(proxy->port(), "lost");
+  EXPECT_TRUE(eventually([&] { return proxy->stats().up.lost == 1u; }));
+  proxy->set_faults(FaultModel{}, FaultModel{});
+  EXPECT_TRUE(eventually([&] {
+    client.send_to(proxy->port(), "through");
+    return target.receive(20).has_value();
+  }));
+}
+
+TEST(UdpConditioner, IdleClientsExpire) {
+  TestSocket target;
+  TestSocket client;
+  UdpConditionerConfig config;
+  config.target_host = "127.0.0.1";
+  config.target_port = target.port();
+  config.client_idle_timeout_ms = 50;
+  auto proxy = UdpConditioner::start(config);
+  ASSERT_TRUE(proxy.ok()) << proxy.error().message;
+  client.send_to((*proxy)->port(), "hello");
+  ASSERT_TRUE(target.receive(1000).has_value());
+  EXPECT_TRUE(eventually([&] { return (*proxy)->stats().clients == 0u; }));
+  // A client that comes back gets a new upstream socket and is forwarded again.
+  client.send_to((*proxy)->port(), "back");
+  const auto back = target.receive(1000);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->text, "back");
+}
+
 TEST(UdpConditioner, BindingAUsedPortFailsWithAMessage) {
   TestSocket taken;
   UdpConditionerConfig config;
