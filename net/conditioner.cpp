@@ -18,8 +18,8 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// A whole number made only of digits; nullopt-like -1 for anything else or
-// more than fits an int.
+// A whole number made only of digits, or -1 for anything else (signs, spaces,
+// more digits than any bound here needs).
 long long parse_digits(std::string_view s) {
   if (s.empty() || s.size() > 9) return -1;
   long long value = 0;

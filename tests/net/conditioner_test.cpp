@@ -429,5 +429,10 @@ TEST(ConditionedTransport, ForwardsLinkStats) {
   EXPECT_EQ(l.bytes_received, 100u);
 }
 
+TEST(ConditionedTransportDeathTest, NeedsAnInnerTransport) {
+  EXPECT_DEATH(ConditionedTransport(nullptr, FaultModel{}, 1, [] { return std::int64_t{0}; }),
+               "needs an inner transport");
+}
+
 }  // namespace
 }  // namespace rhp::net
