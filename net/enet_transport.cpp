@@ -160,8 +160,8 @@ struct EnetTransport::Impl {
     if (handshake_kind(data) == HandshakeKind::challenge) {
       auto proof = handshake->on_challenge(data);
       if (!proof.ok()) {
-        ++counters.handshakes_refused;
-        log_warn("net", "enet: the host's challenge is refused: " + proof.error().message);
+        if (counters.handshakes_refused++ == 0)
+          log_warn("net", "enet: the host's challenge is refused: " + proof.error().message);
         return 1;
       }
       last_handshake_datagram = proof.value();
@@ -191,9 +191,9 @@ struct EnetTransport::Impl {
       ev.kind = TransportEvent::Kind::disconnected;
       ev.peer = 0;
       events.push_back(std::move(ev));
-      log_warn("net", handshake->complete() ? "enet: the host did not accept the connection in time"
-                                            : "enet: no answer to the room handshake (wrong room code, or no "
-                                              "host at that address?)");
+      log_warn("net", handshake->complete()          ? "enet: the host did not accept the connection in time"
+                      : counters.handshakes_refused ? "enet: the host there has another room code (check --room)"
+                                                    : "enet: no answer from a host at that address");
       return;
     }
     // Datagrams get lost: resend the knock (or the proof) until connected.
@@ -338,6 +338,13 @@ std::uint16_t EnetTransport::port() const {
   ENetAddress a{};
   enet_socket_get_address(impl_->host->socket, &a);
   return a.port;
+}
+
+std::size_t EnetTransport::enet_peers_in_use() const {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < impl_->host->peerCount; ++i)
+    if (impl_->host->peers[i].state != ENET_PEER_STATE_DISCONNECTED) ++n;
+  return n;
 }
 
 bool EnetTransport::send(PeerId peer, Channel channel, std::span<const std::uint8_t> bytes) {

@@ -39,6 +39,8 @@ class EnetTransport final : public Transport {
   EnetTransport& operator=(const EnetTransport&) = delete;
 
   std::uint16_t port() const;
+  // ENet peers allocated (connecting or connected): what a flood must not fill.
+  std::size_t enet_peers_in_use() const;
 
   bool send(PeerId peer, Channel channel, std::span<const std::uint8_t> bytes) override;
   void service(int timeout_ms) override;

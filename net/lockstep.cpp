@@ -19,6 +19,7 @@ constexpr std::size_t kDelaySamples = 4096;
 constexpr std::size_t kClockSamples = 16;
 constexpr std::size_t kMarginWindow = 90;     // updates of bundle margin remembered
 constexpr std::int64_t kPingIntervalUs = 250'000;
+constexpr std::int64_t kSeatTakeoverUs = 3'000'000;  // 12 pings missed in a row
 constexpr std::int64_t kLagStepUs = 500'000;  // the play-out lag moves one tick per this much time
 // Ticks a site may have buffered ahead of what it ran (a lagging site catching up).
 constexpr std::size_t kMaxBufferedTicks = 20'000;
@@ -82,6 +83,7 @@ void LockstepHost::update() {
     switch (ev.kind) {
       case TransportEvent::Kind::connected:
         sites_[ev.peer] = Site{};
+        sites_[ev.peer].last_heard_us = clock_();
         break;
       case TransportEvent::Kind::disconnected:
         release(ev.peer);
@@ -112,6 +114,7 @@ void LockstepHost::update() {
 
 void LockstepHost::on_message(PeerId peer, std::span<const std::uint8_t> bytes) {
   Site& site = sites_[peer];
+  site.last_heard_us = clock_();
   auto m = decode(bytes);
   if (!m.ok()) {
     ++counters_.malformed;
@@ -153,9 +156,19 @@ void LockstepHost::on_hello(PeerId peer, Site& site, const Hello& m) {
     } else if (seat >= config_.setup.players) {
       return refuse(peer, "seat " + std::to_string(seat) + " is not in this game (seats 0-" +
                               std::to_string(config_.setup.players - 1) + ")");
-    } else if (seat_owner_[static_cast<std::size_t>(seat)] >= 0 ||
-               std::find(granted.begin(), granted.end(), seat) != granted.end()) {
-      return refuse(peer, "seat " + std::to_string(seat) + " is taken");
+    } else if (std::find(granted.begin(), granted.end(), seat) != granted.end()) {
+      return refuse(peer, "seat " + std::to_string(seat) + " is asked for twice");
+    } else if (const std::int64_t owner = seat_owner_[static_cast<std::size_t>(seat)]; owner >= 0) {
+      // A site that went silent (killed, unplugged) gives its seat to the one
+      // asking for it: its transport would notice only after its own timeout.
+      const auto& holder = sites_[static_cast<PeerId>(owner)];
+      if (clock_() - holder.last_heard_us < kSeatTakeoverUs)
+        return refuse(peer, "seat " + std::to_string(seat) + " is taken");
+      log_info("net", "host: seat " + std::to_string(seat) + " was silent for over " +
+                          std::to_string(kSeatTakeoverUs / 1'000'000) + " s; it goes to the site asking for it");
+      const PeerId silent = static_cast<PeerId>(owner);
+      release(silent);
+      transport_.disconnect(silent);
     }
     granted.push_back(static_cast<std::uint8_t>(seat));
   }
@@ -412,8 +425,11 @@ void LockstepSite::update() {
       }
       case TransportEvent::Kind::disconnected:
         if (phase_ != Phase::refused && phase_ != Phase::finished) {
+          if (reason_.empty())
+            reason_ = phase_ == Phase::connecting
+                          ? "no session with the host (wrong room code, or no host at that address)"
+                          : "the connection to the host was lost";
           phase_ = Phase::lost;
-          if (reason_.empty()) reason_ = "the connection to the host was lost";
         }
         break;
       case TransportEvent::Kind::message:

@@ -103,6 +103,7 @@ class LockstepHost {
     bool reported_final = false;
     std::int32_t resync_from = -1;  // waiting for a matching report after this tick
     std::int32_t desync_tick = -1;
+    std::int64_t last_heard_us = 0;
   };
 
   void on_message(PeerId peer, std::span<const std::uint8_t> bytes);

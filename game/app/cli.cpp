@@ -19,6 +19,10 @@ struct AllOptions {
   PackCheckOptions pack_check;
   RenderOptions render;
   PlayOptions play;
+  NetOptions server;
+  NetOptions host;
+  NetOptions join;
+  ReplayOptions replay;
 };
 
 void add_demo(CLI::App& app, int& code, AllOptions& all) {
@@ -144,6 +148,70 @@ void add_play(CLI::App& app, int& code, AllOptions& all) {
   c->callback([o, &code] { code = run_play(*o); });
 }
 
+// The game a host offers: the same options `rhp play` takes.
+void add_game_options(CLI::App* c, PlayOptions* o) {
+  c->add_option("--scenario", o->scenario, "pointing, free_play, or lesson:<name>");
+  c->add_option("--players", o->players, "seats in the game; it starts when all are taken")
+      ->check(CLI::Range(1, 64));
+  c->add_option("--seed", o->seed, "seed of the room (same seed, same game)");
+  c->add_option("--max-seconds", o->max_seconds, "stop the game after this long")->check(CLI::Range(1, 36000));
+  c->add_option("--avatars", o->packs, "packs the participants declare, cycled")->delimiter(',');
+}
+
+void add_site_options(CLI::App* c, NetOptions* o) {
+  c->add_flag("--bot", o->bot, "a bot plays this site's seat(s)");
+  c->add_option("--bot-errors", o->play.bot_error_per_mille, "bot mistakes per 1000 prompts")
+      ->check(CLI::Range(0, 1000));
+  c->add_option("--bot-reaction", o->play.bot_reaction_ticks, "bot reaction time in ticks")
+      ->check(CLI::Range(0, 600));
+  c->add_option("--seat", o->seats, "the seat(s) to play (default: any free one)")->check(CLI::Range(0, 63));
+  c->add_option("--name", o->name, "how this site is named in the host's log");
+  c->add_flag("--checksums", o->play.checksums, "print the sim checksum every second");
+  c->add_option("--record", o->record, "write the game's replay file here");
+  c->add_option("--inject-desync-at", o->inject_desync_at, "test hook: this site's sim diverges at this tick");
+}
+
+void add_net_common(CLI::App* c, NetOptions* o) {
+  c->add_option("--room", o->room, "the room code: every site types the same; nobody else gets in")->required();
+  c->add_flag("--stats", o->stats, "network statistics on stderr (RTT, delay, bandwidth, drops)");
+  c->add_option("--desync-dir", o->dump_dir, "where diverged states are written for diffing");
+}
+
+void add_net(CLI::App& app, int& code, AllOptions& all) {
+  NetOptions* s = &all.server;
+  auto* server = app.add_subcommand("server", "host a game across sites, headless; exits when the game ends");
+  server->add_option("--port", s->port, "UDP port to listen on");
+  add_game_options(server, &s->play);
+  add_net_common(server, s);
+  server->callback([s, &code] { code = run_server(*s); });
+
+  NetOptions* h = &all.host;
+  auto* host = app.add_subcommand("host", "host a game across sites and play a seat of it");
+  host->add_option("--port", h->port, "UDP port to listen on");
+  add_game_options(host, &h->play);
+  add_net_common(host, h);
+  add_site_options(host, h);
+  host->callback([h, &code] { code = run_host(*h); });
+
+  NetOptions* j = &all.join;
+  auto* join = app.add_subcommand("join", "join a game across sites; prints the game's transcript");
+  join->add_option("address", j->address, "the host, HOST:PORT")->required();
+  add_net_common(join, j);
+  add_site_options(join, j);
+  join->add_option("--retry-seconds", j->retry_seconds, "keep asking for a taken seat this long")
+      ->check(CLI::Range(0, 3600));
+  join->callback([j, &code] { code = run_join(*j); });
+
+  ReplayOptions* r = &all.replay;
+  auto* replay = app.add_subcommand("replay", "play a recorded game again, bit for bit");
+  replay->add_option("file", r->path, "the replay file (--record)")->required()->check(CLI::ExistingFile);
+  replay->add_flag("--headless", r->headless, "print the transcript only");
+  replay->add_option("--view", r->view, "draw the game from this participant's seat");
+  replay->add_flag("--checksums", r->checksums, "print the sim checksum every second");
+  replay->add_option("--screenshot", r->screenshot, "with a window: write the last frame here");
+  replay->callback([r, &code] { code = run_replay(*r); });
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -153,6 +221,7 @@ int run_cli(int argc, char** argv) {
   int code = 0;
   AllOptions all;
   add_play(app, code, all);
+  add_net(app, code, all);
   add_render(app, code, all);
   add_pack(app, code, all);
   add_bench(app, code, all);

@@ -84,7 +84,13 @@ net::OpenGame SiteGame::opener() {
       for (const auto& c : scratch_) site_->submit(static_cast<std::uint8_t>(c.who), encode_command(c.symbol).span());
     };
     if (config_.transcript != nullptr) {
-      if (!config_.header.empty()) std::fprintf(config_.transcript, "%s\n", config_.header.c_str());
+      // The same first line at every site of the game, so transcripts compare whole.
+      if (config_.header.empty())
+        std::fprintf(config_.transcript, "game: %s, %d participants, seed %llu\n",
+                     world_->session().sim().scenario_info().name.c_str(), o.players,
+                     static_cast<unsigned long long>(o.seed));
+      else
+        std::fprintf(config_.transcript, "%s\n", config_.header.c_str());
       world_->session().print_tick(config_.transcript);
     }
     return net::OpenedGame{world_.get(), world_->session().fingerprint()};

@@ -1,7 +1,240 @@
-// `rhp server`, `rhp host`, `rhp join` and `rhp replay`: games across sites.
+// `rhp server`, `rhp host` and `rhp join`: a game across sites over ENet. The
+// server is the lockstep host and runs the authoritative sim; a site runs its
+// own sim from the host's turn bundles and prints the same transcript as
+// every other site (network statistics go to stderr). `rhp host` is a server
+// and a site in one process, the site connecting to it over loopback UDP.
+#include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "game/app/commands.h"
 #include "game/app/lockstep_game.h"
+#include "net/enet_transport.h"
+#include "rhp/core/log.h"
 
-namespace rhp::app {}  // namespace rhp::app
+namespace rhp::app {
+
+namespace {
+
+double seconds_since(std::int64_t start_us) {
+  return static_cast<double>(net::steady_clock_us() - start_us) / 1e6;
+}
+
+Expected<net::RoomKey> room_key(const NetOptions& o) {
+  if (o.room.empty()) return fail("--room CODE is required: every site of the game types the same code");
+  return net::derive_room_key(o.room);
+}
+
+// The host side of a game: its sim, its ENet listener, its lockstep.
+struct HostSide {
+  std::unique_ptr<SimWorld> world;
+  std::unique_ptr<net::EnetTransport> transport;
+  std::unique_ptr<net::LockstepHost> host;
+  std::int64_t last_site_us = 0;
+
+  static Expected<HostSide> open(const NetOptions& o, const SiteModels& models, const net::RoomKey& key) {
+    HostSide h;
+    auto world = host_world(o.play, models);
+    if (!world.ok()) return world.error();
+    h.world = std::move(world).value();
+    auto transport = net::EnetTransport::listen({o.port, key, static_cast<std::size_t>(o.play.players) + 16});
+    if (!transport.ok()) return transport.error();
+    h.transport = std::move(transport).value();
+    net::HostConfig hc;
+    hc.setup = game_setup(o.play);
+    hc.fingerprint = h.world->session().fingerprint();
+    hc.dump_dir = o.dump_dir;
+    h.host = std::make_unique<net::LockstepHost>(hc, *h.transport, *h.world, net::steady_clock_us);
+    h.last_site_us = net::steady_clock_us();
+    return h;
+  }
+  // False once the game is over, or when every site has been gone for a while.
+  bool running() {
+    if (host->done()) return false;
+    if (host->stats().sites > 0) last_site_us = net::steady_clock_us();
+    if (host->started() && net::steady_clock_us() - last_site_us > 10'000'000) {
+      std::fprintf(stderr, "rhp: every site left the game; the host stops\n");
+      return false;
+    }
+    return true;
+  }
+};
+
+// One site: its ENet connection, its game, its lockstep.
+struct SiteSide {
+  std::unique_ptr<net::EnetTransport> transport;
+  std::unique_ptr<SiteGame> game;
+  std::unique_ptr<net::LockstepSite> site;
+
+  static Expected<SiteSide> open(const NetOptions& o, const SiteModels& models, const net::RoomKey& key,
+                                 const std::string& host, std::uint16_t port) {
+    SiteSide s;
+    auto transport = net::EnetTransport::connect({host, port, key, 10'000});
+    if (!transport.ok()) return transport.error();
+    s.transport = std::move(transport).value();
+    SiteGame::Config gc;
+    gc.options = o.play;
+    gc.bots_play_my_seats = o.bot;
+    gc.inject_desync_at = o.inject_desync_at;
+    s.game = std::make_unique<SiteGame>(gc, models);
+    net::SiteConfig sc;
+    sc.build = build_id();
+    sc.name = o.name;
+    sc.dump_dir = o.dump_dir;
+    for (const int seat : o.seats) sc.seats.push_back(static_cast<std::int8_t>(seat));
+    if (sc.seats.empty()) sc.seats.push_back(-1);
+    s.site = std::make_unique<net::LockstepSite>(sc, *s.transport, s.game->opener(), net::steady_clock_us);
+    s.game->attach(*s.site);
+    return s;
+  }
+  bool over() const {
+    const auto p = site->phase();
+    return p == net::LockstepSite::Phase::finished || p == net::LockstepSite::Phase::refused ||
+           p == net::LockstepSite::Phase::lost;
+  }
+};
+
+bool seat_taken(const std::string& reason) { return reason.find(" is taken") != std::string::npos; }
+
+}  // namespace
+
+int run_server(const NetOptions& o) {
+  auto models = load_site_models();
+  auto key = room_key(o);
+  if (!models.ok() || !key.ok()) {
+    std::fprintf(stderr, "rhp server: %s\n", (!models.ok() ? models.error() : key.error()).message.c_str());
+    return 1;
+  }
+  auto side = HostSide::open(o, models.value(), key.value());
+  if (!side.ok()) {
+    std::fprintf(stderr, "rhp server: %s\n", side.error().message.c_str());
+    return 1;
+  }
+  HostSide& h = side.value();
+  std::printf("rhp server: %s, %d seats, UDP port %u; the game starts when every seat is taken\n",
+              h.world->session().sim().scenario_info().name.c_str(), o.play.players, h.transport->port());
+  std::fflush(stdout);
+  const std::int64_t start = net::steady_clock_us();
+  std::int64_t next_stats = start + 1'000'000;
+  while (h.running()) {
+    h.transport->service(2);
+    h.host->update();
+    if (o.stats && net::steady_clock_us() >= next_stats) {
+      next_stats += 1'000'000;
+      std::fprintf(stderr, "%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str());
+    }
+  }
+  // Let the last messages (End, acknowledgements) leave before the socket closes.
+  for (int i = 0; i < 50; ++i) h.transport->service(2);
+  const auto& sim = h.world->session().sim();
+  std::printf("rhp server: the game ended after tick %d, checksum %016llx\n", sim.tick(),
+              static_cast<unsigned long long>(sim.checksum()));
+  std::fprintf(stderr, "%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str());
+  return 0;
+}
+
+int run_join(const NetOptions& o) {
+  auto models = load_site_models();
+  auto key = room_key(o);
+  auto address = net::parse_host_port(o.address);
+  if (!models.ok() || !key.ok() || !address.ok()) {
+    const auto& e = !models.ok() ? models.error() : !key.ok() ? key.error() : address.error();
+    std::fprintf(stderr, "rhp join: %s\n", e.message.c_str());
+    return 1;
+  }
+  const std::int64_t start = net::steady_clock_us();
+  for (;;) {
+    auto side = SiteSide::open(o, models.value(), key.value(), address.value().first, address.value().second);
+    if (!side.ok()) {
+      std::fprintf(stderr, "rhp join: %s\n", side.error().message.c_str());
+      return 1;
+    }
+    SiteSide& s = side.value();
+    std::int64_t next_stats = net::steady_clock_us() + 1'000'000;
+    while (!s.over()) {
+      s.transport->service(2);
+      s.site->update();
+      if (o.stats && net::steady_clock_us() >= next_stats) {
+        next_stats += 1'000'000;
+        std::fprintf(stderr, "%s\n", stats_line(s.site->stats(), seconds_since(start)).c_str());
+      }
+      std::fflush(stdout);
+    }
+    if (s.site->phase() == net::LockstepSite::Phase::finished) {
+      for (int i = 0; i < 50; ++i) {  // the last checksum report and acknowledgements
+        s.transport->service(2);
+        s.site->update();
+      }
+      s.game->print_result(stdout);
+      std::fprintf(stderr, "%s\n", stats_line(s.site->stats(), seconds_since(start)).c_str());
+      return 0;
+    }
+    // A restarted site asks for its seat before the host has noticed it gone: ask again.
+    if (seat_taken(s.site->reason()) && seconds_since(start) < o.retry_seconds) {
+      std::fprintf(stderr, "rhp join: %s; asking again\n", s.site->reason().c_str());
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      continue;
+    }
+    std::fprintf(stderr, "rhp join: %s\n", s.site->reason().c_str());
+    return 1;
+  }
+}
+
+int run_host(const NetOptions& o) {
+  auto models = load_site_models();
+  auto key = room_key(o);
+  if (!models.ok() || !key.ok()) {
+    std::fprintf(stderr, "rhp host: %s\n", (!models.ok() ? models.error() : key.error()).message.c_str());
+    return 1;
+  }
+  auto host_side = HostSide::open(o, models.value(), key.value());
+  if (!host_side.ok()) {
+    std::fprintf(stderr, "rhp host: %s\n", host_side.error().message.c_str());
+    return 1;
+  }
+  HostSide& h = host_side.value();
+  std::fprintf(stderr, "rhp host: %s, %d seats, UDP port %u; the game starts when every seat is taken\n",
+               h.world->session().sim().scenario_info().name.c_str(), o.play.players, h.transport->port());
+  NetOptions local = o;
+  if (local.seats.empty()) local.seats = {0};
+  auto site_side = SiteSide::open(local, models.value(), key.value(), "127.0.0.1", h.transport->port());
+  if (!site_side.ok()) {
+    std::fprintf(stderr, "rhp host: %s\n", site_side.error().message.c_str());
+    return 1;
+  }
+  SiteSide& s = site_side.value();
+  const std::int64_t start = net::steady_clock_us();
+  std::int64_t next_stats = start + 1'000'000;
+  while (h.running() && !s.over()) {
+    h.transport->service(1);
+    h.host->update();
+    s.transport->service(1);
+    s.site->update();
+    if (o.stats && net::steady_clock_us() >= next_stats) {
+      next_stats += 1'000'000;
+      std::fprintf(stderr, "%s\n%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str(),
+                   stats_line(s.site->stats(), seconds_since(start)).c_str());
+    }
+    std::fflush(stdout);
+  }
+  // The host keeps serving the other sites until the game is over for them too.
+  while (h.running()) {
+    h.transport->service(2);
+    h.host->update();
+  }
+  for (int i = 0; i < 50; ++i) h.transport->service(2);
+  if (s.site->phase() != net::LockstepSite::Phase::finished) {
+    std::fprintf(stderr, "rhp host: %s\n", s.site->reason().c_str());
+    return 1;
+  }
+  s.game->print_result(stdout);
+  std::fprintf(stderr, "%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str());
+  return 0;
+}
+
+int run_replay(const ReplayOptions& o) {
+  std::fprintf(stderr, "rhp replay: %s: not yet\n", o.path.c_str());
+  return 1;
+}
+
+}  // namespace rhp::app
