@@ -183,7 +183,8 @@ struct EnetTransport::Impl {
   void client_tick() {
     if (is_host || !peers.empty() || gave_up) return;
     const std::int64_t now = now_ms();
-    if (now > connect_deadline_ms) {
+    // Challenges that fail their MAC, again and again: the host has another room code.
+    if (now > connect_deadline_ms || (!handshake->complete() && counters.handshakes_refused >= 3)) {
       gave_up = true;
       if (server_peer != nullptr) enet_peer_reset(server_peer);
       server_peer = nullptr;

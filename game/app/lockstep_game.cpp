@@ -1,5 +1,7 @@
 #include "game/app/lockstep_game.h"
 
+#include <sys/resource.h>
+
 #include <cinttypes>
 
 #include "rhp/core/binary.h"
@@ -117,31 +119,39 @@ Expected<std::unique_ptr<SimWorld>> host_world(const PlayOptions& o, const SiteM
   return std::make_unique<SimWorld>(std::move(session).value());
 }
 
+namespace {
+long peak_memory_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024;  // KiB on Linux
+}
+}  // namespace
+
 std::string stats_line(const net::SiteStats& s, double seconds) {
   const double t = seconds > 0.0 ? seconds : 1.0;
-  char line[320];
+  char line[400];
   std::snprintf(line, sizeof line,
                 "net: rtt %d ms (jitter %d), input delay %d ticks, play-out lag %d, ticks behind %d, "
                 "up %.0f B/s, down %.0f B/s, dropped %" PRIu64 ", resyncs %" PRIu64
-                ", command delay median %.0f ms p95 %.0f ms (%zu)",
+                ", command delay median %.0f ms p95 %.0f ms (%zu), peak memory %ld MiB",
                 s.rtt_ms, s.jitter_ms, s.input_delay, s.playout_lag, s.ticks_behind,
                 static_cast<double>(s.bytes_sent) / t, static_cast<double>(s.bytes_received) / t,
                 s.malformed + s.unexpected, s.resyncs, s.command_delay_ms.median, s.command_delay_ms.p95,
-                s.command_delay_ms.samples);
+                s.command_delay_ms.samples, peak_memory_mib());
   return line;
 }
 
 std::string stats_line(const net::HostStats& s, double seconds) {
   const double t = seconds > 0.0 ? seconds : 1.0;
-  char line[320];
+  char line[400];
   std::snprintf(line, sizeof line,
                 "net host: %d sites, %d seats, tick %d (closed %d), input delay %d, out %.0f B/s, in %.0f B/s, "
                 "dropped %" PRIu64 " (malformed %" PRIu64 ", foreign seat %" PRIu64 ", out of order %" PRIu64
-                "), refused %" PRIu64 ", desyncs %" PRIu64 ", recovered %" PRIu64,
+                "), refused %" PRIu64 ", desyncs %" PRIu64 ", recovered %" PRIu64 ", peak memory %ld MiB",
                 s.sites, s.seats_taken, s.now_tick, s.closed_tick, s.input_delay,
                 static_cast<double>(s.bytes_sent) / t, static_cast<double>(s.bytes_received) / t,
                 s.malformed + s.foreign_seat + s.out_of_order + s.unexpected, s.malformed, s.foreign_seat,
-                s.out_of_order, s.refused, s.desyncs, s.resyncs_confirmed);
+                s.out_of_order, s.refused, s.desyncs, s.resyncs_confirmed, peak_memory_mib());
   return line;
 }
 

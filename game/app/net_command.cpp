@@ -16,6 +16,12 @@ namespace rhp::app {
 
 namespace {
 
+std::string transport_line(const net::TransportCounters& c) {
+  return "transport: " + std::to_string(c.datagrams_dropped) + " datagrams dropped before ENet or at the seal, " +
+         std::to_string(c.handshakes_refused) + " handshakes refused, wire out " +
+         std::to_string(c.wire_bytes_sent) + " B, in " + std::to_string(c.wire_bytes_received) + " B";
+}
+
 double seconds_since(std::int64_t start_us) {
   return static_cast<double>(net::steady_clock_us() - start_us) / 1e6;
 }
@@ -129,7 +135,8 @@ int run_server(const NetOptions& o) {
   const auto& sim = h.world->session().sim();
   std::printf("rhp server: the game ended after tick %d, checksum %016llx\n", sim.tick(),
               static_cast<unsigned long long>(sim.checksum()));
-  std::fprintf(stderr, "%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str());
+  std::fprintf(stderr, "%s\n%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str(),
+               transport_line(h.transport->counters()).c_str());
   return 0;
 }
 

@@ -113,3 +113,36 @@ add_test(NAME e2e.play_unknown_behavior COMMAND ${CMAKE_COMMAND} -E env RHP_SCRI
          $<TARGET_FILE:rhp> play --headless --players 3)
 set_tests_properties(e2e.play_unknown_behavior PROPERTIES
   PASS_REGULAR_EXPRESSION "pointing_game.lua: its behavior model: .*nosuch.json")
+
+# Games across sites: real processes, real ENet sockets on loopback, and the
+# rhp-netcond UDP conditioner between the sites and the server. Each test has
+# its own ports. The fuzz build skips them: it exists to fuzz the parsers, and
+# the release and asan builds already play these games.
+if(NOT RHP_LIBFUZZER)
+  set(net_dir ${CMAKE_CURRENT_SOURCE_DIR}/net)
+  set(net_work ${CMAKE_CURRENT_BINARY_DIR}/net)
+  set(net_matrix_a "latency=250,jitter=250,loss=5%,dup=10%")
+  set(net_matrix_b "latency=250,jitter=100,loss=25%,dup=25%")
+  set(net_matrix_c "latency=50,loss=10%,reorder=2%")
+  set(port 7900)
+  foreach(case a b c)
+    add_test(NAME e2e.net_matrix_${case}
+             COMMAND ${net_dir}/net_game.sh $<TARGET_FILE:rhp> $<TARGET_FILE:rhp_netcond> ${net_work}/matrix_${case}
+                     ${port} ${net_matrix_${case}} 3 600 "--bot-errors 0"
+                     --scenario pointing --seed 3 --max-seconds 30)
+    set_tests_properties(e2e.net_matrix_${case} PROPERTIES TIMEOUT 240
+      PASS_REGULAR_EXPRESSION "net game: 3 sites, faults .*: identical transcripts")
+    math(EXPR port "${port} + 10")
+  endforeach()
+  add_test(NAME e2e.net_classroom_30
+           COMMAND ${net_dir}/net_game.sh $<TARGET_FILE:rhp> $<TARGET_FILE:rhp_netcond> ${net_work}/classroom
+                   7930 none 30 600 "--bot-errors 0" --scenario lesson:introductions --seed 3)
+  set_tests_properties(e2e.net_classroom_30 PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "net game: 30 sites, faults none: identical transcripts")
+  add_test(NAME e2e.net_kill_rejoin COMMAND ${net_dir}/kill_rejoin.sh $<TARGET_FILE:rhp> ${net_work}/kill 7940)
+  set_tests_properties(e2e.net_kill_rejoin PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "rejoined at tick")
+  add_test(NAME e2e.net_desync COMMAND ${net_dir}/desync.sh $<TARGET_FILE:rhp> ${net_work}/desync 7950)
+  set_tests_properties(e2e.net_desync PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "found, dumped and recovered")
+  add_test(NAME e2e.net_intruders COMMAND ${net_dir}/intruders.sh $<TARGET_FILE:rhp> ${net_work}/intruders 7960)
+  set_tests_properties(e2e.net_intruders PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "wrong code refused")
+endif()
