@@ -210,6 +210,8 @@ Expected<Message> decode_body(Type type, BinaryReader& r) {
       const std::uint32_t span = r.count(kMaxBundleTicks - 1, "bundle tick span");
       if (r.ok() && m.first_tick < 1) r.fail("bundle starts at tick " + std::to_string(m.first_tick));
       if (r.ok() && m.first_tick > INT32_MAX - kMaxBundleTicks) r.fail("bundle tick out of range");
+      // Only once first_tick is known to be in range: INT32_MAX + span would overflow.
+      if (!r.ok()) return Message{std::move(m)};
       m.last_tick = m.first_tick + static_cast<std::int32_t>(span);
       m.input_delay = r.u8();
       const std::uint32_t n = r.count(kMaxBundleEntries, "bundle commands");
