@@ -358,6 +358,17 @@ TEST(WireCodec, RefusesATrailingByte) {
   }
 }
 
+// The host and sites build messages within bounds; one over them is a bug, caught before it is sent.
+TEST(WireCodecDeathTest, EncodingOverCapacityIsAProgrammerError) {
+  std::vector<std::uint8_t> out;
+  EXPECT_DEATH(encode(Input{1, 1, {{64, CommandBytes{}}}}, out), "wire: seat out of range");
+  EXPECT_DEATH(encode(TurnBundle{0, 0, 0, {}}, out), "wire: bundle tick range");
+  EXPECT_DEATH(encode(TurnBundle{1, kMaxBundleTicks + 1, 0, {}}, out), "wire: bundle tick range");
+  EXPECT_DEATH(encode(TurnBundle{5, 6, 0, {{4, 0, CommandBytes{}}}}, out),
+               "wire: bundle commands out of tick order");
+  EXPECT_DEATH(encode(Refuse{std::string(kMaxTextBytes + 1, 'x')}, out), "wire: text over kMaxTextBytes");
+}
+
 TEST(FingerprintDifference, SaysWhatDiffers) {
   const Fingerprint host{"build-7", 0x1a2b, 0x10, 0xff};
   EXPECT_EQ(fingerprint_difference(host, host), "");
