@@ -6,5 +6,6 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 rhp_module(net
   SOURCES transport.cpp wire.cpp loopback.cpp lockstep.cpp
+          replay_log.cpp
   DEPS rhp::core
   PRIVATE_DEPS PkgConfig::ENET PkgConfig::SODIUM)
