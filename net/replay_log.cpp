@@ -204,6 +204,9 @@ Status ReplayWriter::tick(std::int32_t tick, std::span<const TurnCommand> comman
   for (const auto& c : commands) {
     if (c.tick != tick) return fail(where + ": has a command of tick " + std::to_string(c.tick));
     if (c.seat >= kMaxSeats) return fail(where + ": command of seat " + std::to_string(c.seat));
+    if (c.bytes.size > kMaxCommandBytes)
+      return fail(where + ": a command of " + std::to_string(c.bytes.size) + " bytes, over " +
+                  std::to_string(kMaxCommandBytes));
   }
   if (pending_first_ == 0) pending_first_ = tick;
   pending_.insert(pending_.end(), commands.begin(), commands.end());

@@ -269,6 +269,9 @@ TEST_F(ReplayLog, WriterRefusesWhatTheReaderWould) {
   EXPECT_EQ(w->tick(1, wrong_tick).error().message, "replay " + p + ": tick 1: has a command of tick 7");
   const std::vector<TurnCommand> wrong_seat = {command(1, 64, 0)};
   EXPECT_EQ(w->tick(1, wrong_seat).error().message, "replay " + p + ": tick 1: command of seat 64");
+  std::vector<TurnCommand> too_big = {command(1, 0, 0)};
+  too_big[0].bytes.size = kMaxCommandBytes + 1;
+  EXPECT_EQ(w->tick(1, too_big).error().message, "replay " + p + ": tick 1: a command of 33 bytes, over 32");
   ASSERT_TRUE(w->tick(1, {}).ok());
   ASSERT_TRUE(w->tick(2, {}).ok());
   EXPECT_EQ(w->state(1, {}).error().message, "replay " + p + ": state of tick 1 after tick 2 was recorded");
