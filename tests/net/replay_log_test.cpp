@@ -4,8 +4,10 @@
 #include "net/replay_log.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -202,6 +204,46 @@ TEST_F(ReplayLog, KilledMidRecordKeepsTheTicksBefore) {
   ASSERT_TRUE(whole.ok());
   EXPECT_TRUE(whole->complete);
   EXPECT_EQ(whole->final_checksum, 99u);
+}
+
+// The real thing: a recording process killed with SIGKILL at some moment of its
+// writing leaves a file that reads back every tick up to the last whole record.
+TEST_F(ReplayLog, ProcessKilledWithSigkillLeavesAReadablePrefix) {
+  const std::string p = path("sigkill.rhpreplay");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto w = ReplayWriter::create(p, header());
+    if (!w.ok()) ::_exit(1);
+    for (std::int32_t t = 1; t <= 2'000'000; ++t) {
+      std::vector<TurnCommand> c;
+      if (t % 7 == 0) c = {command(t, static_cast<std::uint8_t>(t % 3), static_cast<std::uint8_t>(t))};
+      if (!(*w)->tick(t, c).ok()) ::_exit(2);
+    }
+    ::_exit(0);  // no destructor: as if killed after the last record
+  }
+  std::error_code ec;
+  while (!(fs::exists(p, ec) && fs::file_size(p, ec) > 64 * 1024)) {
+    int status = 0;
+    if (::waitpid(child, &status, WNOHANG) == child) break;  // finished first: still a valid prefix
+  }
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+
+  auto r = read_replay(p);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_FALSE(r->complete);
+  ASSERT_EQ(r->segments.size(), 1u);
+  EXPECT_GE(r->last_tick, 7);
+  // Commands are written the tick they run, so every one up to the last tick covered is there.
+  const auto& commands = r->segments[0].commands;
+  ASSERT_EQ(commands.size(), static_cast<std::size_t>(r->last_tick / 7));
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const auto t = static_cast<std::int32_t>(7 * (i + 1));
+    ASSERT_EQ(commands[i], command(t, static_cast<std::uint8_t>(t % 3), static_cast<std::uint8_t>(t))) << i;
+  }
+  std::printf("killed after %d ticks, %zu commands, %ju bytes\n", r->last_tick, commands.size(),
+              static_cast<std::uintmax_t>(fs::file_size(p)));
 }
 
 TEST_F(ReplayLog, CutInsideTheHeaderIsRefused) {
