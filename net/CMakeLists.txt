@@ -9,5 +9,6 @@ rhp_module(net
   SOURCES transport.cpp wire.cpp loopback.cpp lockstep.cpp enet_transport.cpp
           room_crypto.cpp admission.cpp
           conditioner.cpp udp_conditioner.cpp
+          replay_log.cpp
   DEPS rhp::core
   PRIVATE_DEPS PkgConfig::ENET PkgConfig::SODIUM Threads::Threads)
