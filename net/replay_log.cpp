@@ -50,6 +50,9 @@ std::string header_problem(const ReplayHeader& h) {
   if (h.fingerprint.build.size() > kMaxTextBytes)
     return "build id over " + std::to_string(kMaxTextBytes) + " bytes";
   if (h.setup.players > kMaxSeats) return "players over " + std::to_string(kMaxSeats);
+  if (h.setup.packs.size() > kMaxSeats) return "more than " + std::to_string(kMaxSeats) + " packs";
+  for (const auto& p : h.setup.packs)
+    if (p.size() > kMaxTextBytes) return "pack name over " + std::to_string(kMaxTextBytes) + " bytes";
   if (h.seats.size() > kMaxSeats) return "more than " + std::to_string(kMaxSeats) + " seats";
   for (const auto s : h.seats)
     if (s >= kMaxSeats) return "seat " + std::to_string(s) + " is not below " + std::to_string(kMaxSeats);
@@ -61,6 +64,8 @@ void put_header(BinaryWriter& w, const ReplayHeader& h) {
   w.u8(h.setup.players);
   w.u64(h.setup.seed);
   w.i32(h.setup.end_tick);
+  w.varuint(h.setup.packs.size());
+  for (const auto& p : h.setup.packs) put_text(w, p);
   put_text(w, h.fingerprint.build);
   w.u64(h.fingerprint.scenario);
   w.u64(h.fingerprint.behavior);
@@ -76,6 +81,8 @@ ReplayHeader get_header(BinaryReader& r) {
   if (r.ok() && h.setup.players > kMaxSeats) r.fail("players over " + std::to_string(kMaxSeats));
   h.setup.seed = r.u64();
   h.setup.end_tick = r.i32();
+  const std::uint32_t packs = r.count(kMaxSeats, "packs");
+  for (std::uint32_t i = 0; i < packs && r.ok(); ++i) h.setup.packs.push_back(get_text(r, "pack"));
   h.fingerprint.build = get_text(r, "build");
   h.fingerprint.scenario = r.u64();
   h.fingerprint.behavior = r.u64();

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ReplayHeader header() { return {GameSetup{"pointing", 2, 42, 900}, Fingerprint{"build-7", 1, 2, 3}, {1}}; }
+ReplayHeader header() { return {GameSetup{"pointing", 2, 42, 900, {"human", "fish"}}, Fingerprint{"build-7", 1, 2, 3}, {1}}; }
 
 TurnCommand command(std::int32_t tick, std::uint8_t seat, std::uint8_t first) {
   const std::uint8_t b[] = {first, static_cast<std::uint8_t>(first + 1)};
@@ -130,7 +130,7 @@ TEST_F(ReplayLog, RoundTripsAGame) {
 
 TEST_F(ReplayLog, HeaderOnlyFileHasNoTicks) {
   const auto bytes = header_only();
-  ASSERT_EQ(bytes.size(), 68u);
+  ASSERT_EQ(bytes.size(), 80u);
   auto r = parse_replay(bytes, "h");
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_TRUE(r->segments.empty());
@@ -350,10 +350,10 @@ TEST_F(ReplayLog, RefusesABadMagicOrVersion) {
 TEST_F(ReplayLog, RefusesAnUnknownRecordType) {
   auto bytes = header_only();
   append(bytes, ticks_record(1, 0));
-  bytes[68] = 9;
-  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: unknown record type 9 at byte 68");
-  bytes[68] = 0;
-  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: unknown record type 0 at byte 68");
+  bytes[80] = 9;
+  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: unknown record type 9 at byte 80");
+  bytes[80] = 0;
+  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: unknown record type 0 at byte 80");
 }
 
 TEST_F(ReplayLog, RefusesBadRecordLengths) {
@@ -365,12 +365,12 @@ TEST_F(ReplayLog, RefusesBadRecordLengths) {
   w.varuint(kMaxReplayRecordBytes + 1);
   append(bytes, frame);
   EXPECT_EQ(parse_error(bytes),
-            "game.rhpreplay: record length 524353 is over the limit of 524352 at byte 69");
+            "game.rhpreplay: record length 524353 is over the limit of 524352 at byte 81");
 
   // Over-long length varint.
   bytes = header_only();
   append(bytes, {3, 0x86, 0x00, 1, 0, 0, 0, 0, 0});
-  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: over-long varint at byte 71");
+  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: over-long varint at byte 83");
 
   // Too short: the ticks record's 6 bytes said to be 5, so its count is missing.
   bytes = header_only();
@@ -379,51 +379,51 @@ TEST_F(ReplayLog, RefusesBadRecordLengths) {
   ticks[1] = 5;
   append(bytes, ticks);
   EXPECT_EQ(parse_error(bytes),
-            "game.rhpreplay: ticks record: truncated: needs 1 more bytes, has 0 at byte 75");
+            "game.rhpreplay: ticks record: truncated: needs 1 more bytes, has 0 at byte 87");
 
   // Too long: the record would swallow the next record's first byte.
   bytes = header_only();
   ticks[1] = 7;
   append(bytes, ticks);
   append(bytes, end_record(1));
-  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: ticks record: 1 bytes after its fields at byte 76");
+  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: ticks record: 1 bytes after its fields at byte 88");
 }
 
 TEST_F(ReplayLog, RefusesTicksThatDoNotIncrease) {
   auto bytes = header_only();
-  append(bytes, ticks_record(1, 9));  // ticks 1..10, bytes 68..75
+  append(bytes, ticks_record(1, 9));  // ticks 1..10, bytes 80..87
   auto backwards = bytes;
   append(backwards, ticks_record(5, 0));
   EXPECT_EQ(parse_error(backwards),
-            "game.rhpreplay: ticks record: ticks from 5, not after tick 10 already recorded at byte 82");
+            "game.rhpreplay: ticks record: ticks from 5, not after tick 10 already recorded at byte 94");
   auto again = bytes;
   append(again, ticks_record(10, 0));
   EXPECT_EQ(parse_error(again),
-            "game.rhpreplay: ticks record: ticks from 10, not after tick 10 already recorded at byte 82");
+            "game.rhpreplay: ticks record: ticks from 10, not after tick 10 already recorded at byte 94");
   auto gap = bytes;
   append(gap, ticks_record(12, 0));
   EXPECT_EQ(parse_error(gap),
-            "game.rhpreplay: ticks record: ticks from 12, leaving a gap after tick 10 at byte 82");
+            "game.rhpreplay: ticks record: ticks from 12, leaving a gap after tick 10 at byte 94");
   auto first = header_only();
   append(first, ticks_record(0, 3));
   EXPECT_EQ(parse_error(first),
-            "game.rhpreplay: ticks record: ticks from 0, not after tick 0 already recorded at byte 74");
+            "game.rhpreplay: ticks record: ticks from 0, not after tick 0 already recorded at byte 86");
 
   // A state may not go back before what was recorded either.
   auto state = bytes;
   append(state, record(2, {5, 0, 0, 0, 0}));
   EXPECT_EQ(parse_error(state),
-            "game.rhpreplay: state record: tick 5, before tick 10 already recorded at byte 82");
+            "game.rhpreplay: state record: tick 5, before tick 10 already recorded at byte 94");
 }
 
 TEST_F(ReplayLog, RefusesCommandsOutsideTheirRecord) {
   auto bytes = header_only();
   append(bytes, ticks_record(1, 2, {{0, 0}, {2, 1}, {1, 0}}));  // ticks 1, 3, then 4 of 1..3
   EXPECT_EQ(parse_error(bytes),
-            "game.rhpreplay: ticks record: a command after the record's last tick 3 at byte 83");
+            "game.rhpreplay: ticks record: a command after the record's last tick 3 at byte 95");
   bytes = header_only();
   append(bytes, ticks_record(1, 2, {{0, 64}}));
-  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: ticks record: seat 64 is not below 64 at byte 78");
+  EXPECT_EQ(parse_error(bytes), "game.rhpreplay: ticks record: seat 64 is not below 64 at byte 90");
 }
 
 TEST_F(ReplayLog, RefusesRecordsOutOfPlace) {
@@ -438,19 +438,19 @@ TEST_F(ReplayLog, RefusesRecordsOutOfPlace) {
 
   auto two_headers = head;
   append(two_headers, {head.begin() + 10, head.end()});
-  EXPECT_EQ(parse_error(two_headers), "game.rhpreplay: a second header record at byte 68");
+  EXPECT_EQ(parse_error(two_headers), "game.rhpreplay: a second header record at byte 80");
 
   auto after_end = head;
   append(after_end, ticks_record(1, 0));
   append(after_end, end_record(1));
   append(after_end, ticks_record(2, 0));
-  EXPECT_EQ(parse_error(after_end), "game.rhpreplay: a ticks record after the end record at byte 90");
+  EXPECT_EQ(parse_error(after_end), "game.rhpreplay: a ticks record after the end record at byte 102");
 
   auto wrong_end = head;
   append(wrong_end, ticks_record(1, 4));
   append(wrong_end, end_record(3));
   EXPECT_EQ(parse_error(wrong_end),
-            "game.rhpreplay: end record: the last tick is 3, but the ticks recorded end at 5 at byte 90");
+            "game.rhpreplay: end record: the last tick is 3, but the ticks recorded end at 5 at byte 102");
 }
 
 TEST_F(ReplayLog, ReadReplaySaysWhyAFileCannotBeRead) {

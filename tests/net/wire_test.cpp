@@ -52,7 +52,7 @@ Fingerprint full_fingerprint() {
 std::vector<Message> one_of_each() {
   return {
       Hello{"build-7", {-1, 3}, "ana"},
-      Welcome{{0, 5}, GameSetup{"pointing", 2, 99, 9000}, Fingerprint{"build-7", 1, 2, 3}},
+      Welcome{{0, 5}, GameSetup{"pointing", 2, 99, 9000, {"robot"}}, Fingerprint{"build-7", 1, 2, 3}},
       Ready{Fingerprint{"build-7", 4, 5, 6}},
       Refuse{"the room is full"},
       Input{7, 120, {{0, command(3, 10)}, {1, command(0, 0)}}},
@@ -90,7 +90,7 @@ TEST(WireCodec, WelcomeRoundTrips) {
   for (std::size_t i = 0; i < kMaxSeats; ++i)
     full.seats.push_back(static_cast<std::uint8_t>(kMaxSeats - 1 - i));
   full.setup = {std::string(kMaxTextBytes, 's'), static_cast<std::uint8_t>(kMaxSeats), 0x8000000000000001ULL,
-                INT32_MAX};
+                INT32_MAX, std::vector<std::string>(kMaxSeats, std::string(kMaxTextBytes, 'p'))};
   full.host = full_fingerprint();
   const Welcome back = round_trip(full);
   EXPECT_EQ(back.seats, full.seats);
