@@ -397,7 +397,11 @@ LinkStats EnetTransport::link(PeerId peer) const {
   return p == nullptr ? LinkStats{} : p->stats;
 }
 
-TransportCounters EnetTransport::counters() const { return impl_->counters; }
+TransportCounters EnetTransport::counters() const {
+  TransportCounters c = impl_->counters;
+  c.wire_bytes_sent += impl_->host->totalSentData;  // ENet's datagrams (ours are the handshakes)
+  return c;
+}
 
 Expected<std::pair<std::string, std::uint16_t>> parse_host_port(const std::string& text) {
   const auto colon = text.rfind(':');

@@ -455,6 +455,7 @@ void LockstepSite::on_message(std::span<const std::uint8_t> bytes) {
     return;
   }
   Message& m = decoded.value();
+  if (phase_ == Phase::finished) return;  // the host's last bundles and pongs: nothing left to run
   if (auto* w = std::get_if<Welcome>(&m); w && phase_ == Phase::joining) {
     auto opened = open_game_(*w);
     if (!opened.ok()) {

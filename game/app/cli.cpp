@@ -145,6 +145,7 @@ void add_play(CLI::App& app, int& code, AllOptions& all) {
   c->add_option("--show-as", o->show_as, "show everyone as this pack at this site");
   c->add_flag("--checksums", o->checksums, "print the sim checksum every second");
   c->add_option("--screenshot", o->screenshot, "with a window: write the last frame to this PNG");
+  c->add_option("--record", o->record, "write the game's replay file here (rhp replay FILE)");
   c->callback([o, &code] { code = run_play(*o); });
 }
 
@@ -167,7 +168,7 @@ void add_site_options(CLI::App* c, NetOptions* o) {
   c->add_option("--seat", o->seats, "the seat(s) to play (default: any free one)")->check(CLI::Range(0, 63));
   c->add_option("--name", o->name, "how this site is named in the host's log");
   c->add_flag("--checksums", o->play.checksums, "print the sim checksum every second");
-  c->add_option("--record", o->record, "write the game's replay file here");
+  c->add_option("--record", o->play.record, "write the game's replay file here (rhp replay FILE)");
   c->add_option("--inject-desync-at", o->inject_desync_at, "test hook: this site's sim diverges at this tick");
 }
 

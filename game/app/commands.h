@@ -96,6 +96,7 @@ struct PlayOptions {
   std::string show_as;
   bool checksums = false;  // print the sim checksum every second
   std::string screenshot;  // with a window: write the last frame here
+  std::string record;      // write the game's replay file here ("": none)
 };
 int run_play(const PlayOptions& o);
 
@@ -108,7 +109,6 @@ struct NetOptions {
   std::vector<int> seats;      // join, host: the seats asked for (empty: any one)
   bool bot = false;            // a bot plays this site's seats
   bool stats = false;          // network statistics on stderr, once a second and at the end
-  std::string record;          // write the replay here
   std::string dump_dir = "rhp-desync";  // desync state dumps
   std::string name;            // how this site is named in the host's log
   int retry_seconds = 30;      // join: keep asking for a taken seat this long (a restart)

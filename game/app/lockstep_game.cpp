@@ -56,6 +56,7 @@ void SimWorld::advance(std::int32_t tick, std::span<const net::TurnCommand> comm
     commands_.push_back({static_cast<symbol::ParticipantId>(desync_seat_), extra});
   }
   session_->execute(tick, commands_, shown);
+  if (replay_) record_problem(replay_->tick(tick, commands));
   if (transcript_ != nullptr && tick > printed_) {
     session_->print_tick(transcript_);
     if (checksum_lines_ && tick % game::sim::kTicksPerSecond == 0)
@@ -64,6 +65,24 @@ void SimWorld::advance(std::int32_t tick, std::span<const net::TurnCommand> comm
     printed_ = tick;
   }
   if (after_tick) after_tick(tick);
+  if (present) present(tick);
+}
+
+Status SimWorld::load(std::span<const std::uint8_t> state) {
+  if (auto st = session_->load(state); !st.ok()) return st;
+  if (replay_) record_problem(replay_->state(tick(), state));
+  return {};
+}
+
+void SimWorld::end_replay() {
+  if (replay_) record_problem(replay_->end(tick(), checksum()));
+  replay_.reset();
+}
+
+void SimWorld::record_problem(const Status& st) {
+  if (st.ok()) return;
+  std::fprintf(stderr, "rhp: the replay stops: %s\n", st.error().message.c_str());
+  replay_.reset();  // the game goes on without it
 }
 
 net::OpenGame SiteGame::opener() {
@@ -71,12 +90,20 @@ net::OpenGame SiteGame::opener() {
     const PlayOptions o = site_options(w.setup, config_.options);
     std::vector<int> bots;
     if (config_.bots_play_my_seats)
-      for (auto seat : w.seats) bots.push_back(seat);
-    const int local = config_.bots_play_my_seats || w.seats.empty() ? -1 : w.seats.front();
+      for (auto seat : w.seats)
+        if (seat != config_.person_seat) bots.push_back(seat);
+    const int local = config_.bots_play_my_seats ? config_.person_seat
+                      : w.seats.empty()          ? -1
+                                                 : w.seats.front();
     auto session = PlaySession::create(o, models_, local, bots);
     if (!session.ok()) return session.error();
     world_ = std::make_unique<SimWorld>(std::move(session).value());
     world_->set_transcript(config_.transcript, config_.options.checksums);
+    if (!o.record.empty()) {
+      auto writer = net::ReplayWriter::create(o.record, net::ReplayHeader{w.setup, w.host, w.seats});
+      if (!writer.ok()) return writer.error();
+      world_->set_replay(std::move(writer).value());
+    }
     if (config_.inject_desync_at >= 0 && !w.seats.empty())
       world_->inject_desync_at(config_.inject_desync_at, w.seats.front());
     world_->after_tick = [this](std::int32_t) {
@@ -103,14 +130,71 @@ void SiteGame::submit(int seat, const symbol::Symbol& s) {
   if (site_ != nullptr) site_->submit(static_cast<std::uint8_t>(seat), encode_command(s).span());
 }
 
-void SiteGame::print_result(std::FILE* out) const {
-  if (!world_) return;
-  const auto& sim = world_->session().sim();
+namespace {
+void print_end(const game::sim::Sim& sim, std::FILE* out) {
   if (!sim.finished())
     std::fprintf(out, "result: not finished after %d s\n", sim.tick() / game::sim::kTicksPerSecond);
   else
     std::fprintf(out, "result: %s\n", sim.result().c_str());
   std::fprintf(out, "ticks: %d, checksum: %016llx\n", sim.tick(), static_cast<unsigned long long>(sim.checksum()));
+}
+}  // namespace
+
+void SiteGame::print_result(std::FILE* out) const {
+  if (!world_) return;
+  world_->end_replay();
+  print_end(world_->session().sim(), out);
+}
+
+PlayOptions replay_options(const net::Replay& replay) {
+  PlayOptions o;
+  o = site_options(replay.header.setup, o);
+  o.bots = 0;
+  return o;
+}
+
+int replay_headless(const net::Replay& replay, const SiteModels& models, bool checksums) {
+  const PlayOptions o = replay_options(replay);
+  auto session = PlaySession::create(o, models, -1, {});
+  if (!session.ok()) {
+    std::fprintf(stderr, "rhp replay: %s\n", session.error().message.c_str());
+    return 1;
+  }
+  SimWorld world(std::move(session).value());
+  const std::string diff = net::fingerprint_difference(replay.header.fingerprint, world.session().fingerprint());
+  if (!diff.empty()) std::fprintf(stderr, "rhp replay: recorded with another game: %s\n", diff.c_str());
+  std::printf("game: %s, %d participants, seed %llu\n", world.session().sim().scenario_info().name.c_str(),
+              o.players, static_cast<unsigned long long>(o.seed));
+  world.session().print_tick(stdout);
+  world.set_transcript(stdout, checksums);
+  std::vector<net::TurnCommand> tick_commands;
+  for (std::size_t i = 0; i < replay.segments.size(); ++i) {
+    const auto& seg = replay.segments[i];
+    if (!seg.state.empty()) {
+      if (auto st = world.load(seg.state); !st.ok()) {
+        std::fprintf(stderr, "rhp replay: the state of tick %d does not load: %s\n", seg.start_tick,
+                     st.error().message.c_str());
+        return 1;
+      }
+    }
+    const std::int32_t until = i + 1 < replay.segments.size() ? replay.segments[i + 1].start_tick : replay.last_tick;
+    std::size_t next = 0;
+    while (world.tick() < until) {
+      const std::int32_t t = world.tick() + 1;
+      tick_commands.clear();
+      while (next < seg.commands.size() && seg.commands[next].tick == t) tick_commands.push_back(seg.commands[next++]);
+      world.advance(t, tick_commands);
+    }
+  }
+  print_end(world.session().sim(), stdout);
+  if (replay.final_checksum && *replay.final_checksum != world.checksum()) {
+    std::fprintf(stderr, "rhp replay: ends on checksum %016llx, the recording ended on %016llx\n",
+                 static_cast<unsigned long long>(world.checksum()),
+                 static_cast<unsigned long long>(*replay.final_checksum));
+    return 1;
+  }
+  if (!replay.complete) std::fprintf(stderr, "rhp replay: the recording stops at tick %d (cut short)\n", replay.last_tick);
+  return 0;
 }
 
 Expected<std::unique_ptr<SimWorld>> host_world(const PlayOptions& o, const SiteModels& models) {

@@ -14,6 +14,7 @@
 
 #include "game/app/play_session.h"
 #include "net/lockstep.h"
+#include "net/replay_log.h"
 
 namespace rhp::app {
 
@@ -38,8 +39,13 @@ class SimWorld final : public net::World {
     transcript_ = out;
     checksum_lines_ = checksum_lines;
   }
-  // Called after every tick, with the tick's commands in the sim (bots, presentation).
+  // Every tick run and every state loaded go into this replay (nullptr: none).
+  void set_replay(std::unique_ptr<net::ReplayWriter> replay) { replay_ = std::move(replay); }
+  // Closes the replay with the last tick and checksum.
+  void end_replay();
+  // Called after every tick: the site's bots, then the window's presentation.
   std::function<void(std::int32_t tick)> after_tick;
+  std::function<void(std::int32_t tick)> present;
   // Test hook: at `tick` this world alone runs one extra, unprinted command, so
   // it diverges from the others (the desync tests).
   void inject_desync_at(std::int32_t tick, int seat) {
@@ -50,12 +56,15 @@ class SimWorld final : public net::World {
   std::int32_t tick() const override { return session_->sim().tick(); }
   void advance(std::int32_t tick, std::span<const net::TurnCommand> commands) override;
   Status save(std::vector<std::uint8_t>& out) const override { return session_->sim().save(out); }
-  Status load(std::span<const std::uint8_t> state) override { return session_->load(state); }
+  Status load(std::span<const std::uint8_t> state) override;
   std::uint64_t checksum() const override { return session_->sim().checksum(); }
   bool finished() const override { return session_->sim().finished(); }
 
  private:
+  void record_problem(const Status& st);
+
   std::unique_ptr<PlaySession> session_;
+  std::unique_ptr<net::ReplayWriter> replay_;
   std::FILE* transcript_ = nullptr;
   bool checksum_lines_ = false;  // the sim checksum every second, in the transcript
   std::int32_t printed_ = 0;
@@ -71,7 +80,8 @@ class SiteGame {
  public:
   struct Config {
     PlayOptions options;           // bot behaviour (the game itself comes from the host)
-    bool bots_play_my_seats = true;  // false: the site's person plays (a window)
+    bool bots_play_my_seats = true;  // false: the site's person plays its first seat (a window)
+    int person_seat = -1;            // with bots: except this seat, which a person plays
     std::FILE* transcript = stdout;
     std::string header;            // printed before the transcript ("rhp join: ...")
     std::int32_t inject_desync_at = -1;
@@ -99,6 +109,39 @@ class SiteGame {
 
 // The host's own world for a game: the sim without bots or transcript.
 Expected<std::unique_ptr<SimWorld>> host_world(const PlayOptions& o, const SiteModels& models);
+
+// `rhp replay`: plays a replay file's game again, printing its transcript.
+int replay_headless(const net::Replay& replay, const SiteModels& models, bool checksums);
+// The options of the game a replay recorded.
+PlayOptions replay_options(const net::Replay& replay);
+
+// What a window shows and plays: a game whose ticks run inside update() —
+// a local game, a site of a game across sites, or a replay.
+class WindowGame {
+ public:
+  virtual ~WindowGame() = default;
+  virtual void update() = 0;
+  // The sim being played; nullptr until the game is open.
+  virtual SimWorld* world() = 0;
+  // The seat the person plays (-1: watching) and the seat whose view is drawn.
+  virtual int local_seat() const = 0;
+  virtual int view_seat() const { return local_seat(); }
+  virtual void submit(const symbol::Symbol& s) { (void)s; }
+  // No more ticks will run; failure() says why when it ended early.
+  virtual bool over() const = 0;
+  virtual std::string failure() const { return ""; }
+  // A line of network statistics for the HUD ("" for a local game).
+  virtual std::string network() const { return ""; }
+};
+
+struct WindowSettings {
+  std::string command = "rhp play";  // starts every message
+  std::string show_as;
+  std::string screenshot;
+};
+// Plays `game` in a window until it is over (then five more seconds) or the
+// window closes. 2 when no window can be opened (the caller goes headless).
+int run_window(WindowGame& game, const WindowSettings& settings, const SiteModels& models);
 
 // One line of network statistics (stderr, --stats, the HUD).
 std::string stats_line(const net::SiteStats& s, double seconds);

@@ -163,7 +163,8 @@ int run_join(const NetOptions& o) {
       s.site->update();
       if (o.stats && net::steady_clock_us() >= next_stats) {
         next_stats += 1'000'000;
-        std::fprintf(stderr, "%s\n", stats_line(s.site->stats(), seconds_since(start)).c_str());
+        std::fprintf(stderr, "%s (%s); %s\n", stats_line(s.site->stats(), seconds_since(start)).c_str(),
+                     net::phase_name(s.site->phase()), transport_line(s.transport->counters()).c_str());
       }
       std::fflush(stdout);
     }
@@ -240,8 +241,13 @@ int run_host(const NetOptions& o) {
 }
 
 int run_replay(const ReplayOptions& o) {
-  std::fprintf(stderr, "rhp replay: %s: not yet\n", o.path.c_str());
-  return 1;
+  auto replay = net::read_replay(o.path);
+  auto models = load_site_models();
+  if (!replay.ok() || !models.ok()) {
+    std::fprintf(stderr, "rhp replay: %s\n", (!replay.ok() ? replay.error() : models.error()).message.c_str());
+    return 1;
+  }
+  return replay_headless(replay.value(), models.value(), o.checksums);
 }
 
 }  // namespace rhp::app

@@ -10,6 +10,7 @@
 #include "game/app/site_assets.h"
 #include "game/app/lockstep_game.h"
 #include "net/loopback.h"
+#include "rhp/core/log.h"
 
 namespace rhp::app {
 
@@ -61,7 +62,85 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
   return script_failed ? 1 : 0;
 }
 
+namespace {
+
+// A local game in a window: the host and this site over the loopback, on the real clock.
+class LocalWindowGame final : public WindowGame {
+ public:
+  LocalWindowGame(const PlayOptions& o, const SiteModels& models, std::unique_ptr<SimWorld> host_world)
+      : host_world_(std::move(host_world)), network_(), host_end_(network_.listen()), site_end_(network_.connect()) {
+    net::HostConfig hc;
+    hc.setup = game_setup(o);
+    hc.fingerprint = host_world_->session().fingerprint();
+    host_ = std::make_unique<net::LockstepHost>(hc, *host_end_, *host_world_, net::steady_clock_us);
+    local_ = o.bots >= o.players ? -1 : 0;
+    SiteGame::Config gc;
+    gc.options = o;
+    gc.person_seat = local_;
+    gc.header = "rhp play: " + o.scenario + " in a window, " + std::to_string(o.players) + " participants (" +
+                (local_ >= 0 ? "you are P1, bots play the rest" : "bots play every seat") + "), seed " +
+                std::to_string(o.seed);
+    game_ = std::make_unique<SiteGame>(gc, models);
+    net::SiteConfig sc;
+    sc.build = build_id();
+    sc.name = "local";
+    for (int i = 0; i < o.players; ++i) sc.seats.push_back(static_cast<std::int8_t>(i));
+    // A window keeps its frames smooth: a stall is caught up over a few frames.
+    sc.max_ticks_per_update = 4;
+    site_ = std::make_unique<net::LockstepSite>(sc, *site_end_, game_->opener(), net::steady_clock_us);
+    game_->attach(*site_);
+  }
+  void update() override {
+    host_->update();
+    site_->update();
+  }
+  SimWorld* world() override { return game_->world(); }
+  int local_seat() const override { return local_; }
+  void submit(const symbol::Symbol& s) override {
+    if (local_ >= 0) game_->submit(local_, s);
+  }
+  bool over() const override {
+    const auto p = site_->phase();
+    return p == net::LockstepSite::Phase::finished || p == net::LockstepSite::Phase::refused ||
+           p == net::LockstepSite::Phase::lost;
+  }
+  std::string failure() const override {
+    return over() && site_->phase() != net::LockstepSite::Phase::finished ? site_->reason() : "";
+  }
+  const SiteGame& game() const { return *game_; }
+
+ private:
+  std::unique_ptr<SimWorld> host_world_;
+  net::LoopbackNetwork network_;
+  std::unique_ptr<net::Transport> host_end_;
+  std::unique_ptr<net::Transport> site_end_;
+  std::unique_ptr<net::LockstepHost> host_;
+  std::unique_ptr<SiteGame> game_;
+  std::unique_ptr<net::LockstepSite> site_;
+  int local_ = 0;
+};
+
+int run_play_window(const PlayOptions& o, const SiteModels& models) {
+  auto hw = host_world(o, models);
+  if (!hw.ok()) {
+    std::fprintf(stderr, "rhp play: %s\n", hw.error().message.c_str());
+    return 1;
+  }
+  LocalWindowGame game(o, models, std::move(hw).value());
+  WindowSettings ws;
+  ws.show_as = o.show_as;
+  ws.screenshot = o.screenshot;
+  const int rc = run_window(game, ws, models);
+  if (rc == 2) return run_play_headless(o, models);
+  game.game().print_result(stdout);
+  return rc;
+}
+
+}  // namespace
+
 int run_play(const PlayOptions& o) {
+  // The host and the site of a local game are this process: their joins are not news.
+  set_log_level(LogLevel::warn);
   auto models = load_site_models();
   if (!models.ok()) {
     std::fprintf(stderr, "rhp play: %s\n", models.error().message.c_str());

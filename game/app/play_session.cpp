@@ -122,6 +122,7 @@ Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o,
   if (!sim.ok()) return sim.error();
   std::unique_ptr<PlaySession> s(new PlaySession());
   s->behavior_ = models.behavior;
+  s->scenario_ = o.scenario;
   s->fingerprint_.build = build_id();
   s->fingerprint_.scenario = file_hash_of_text(setup.scenario_source);
   s->fingerprint_.behavior = file_hash(asset_dir() + "/behavior/default.json");

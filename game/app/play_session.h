@@ -32,7 +32,6 @@ std::string build_id();
 
 // The two ways `rhp play` runs (play_command.cpp, play_window.cpp).
 int run_play_headless(const PlayOptions& o, const SiteModels& models);
-int run_play_window(const PlayOptions& o, const SiteModels& models);
 
 class PlaySession {
  public:
@@ -60,6 +59,8 @@ class PlaySession {
   const std::shared_ptr<const behavior::BehaviorModel>& behavior_model() const { return behavior_; }
   const std::vector<game::sim::Command>& last_commands() const { return commands_; }
   int local_seat() const { return local_seat_; }
+  // The scenario as named on the command line ("pointing", "lesson:introductions").
+  const std::string& scenario() const { return scenario_; }
 
   // Transcript lines for the last tick (commands and events) to `out`.
   void print_tick(std::FILE* out) const;
@@ -74,6 +75,7 @@ class PlaySession {
   std::vector<game::sim::Command> commands_;
   int local_seat_ = -1;
   net::Fingerprint fingerprint_;
+  std::string scenario_;
 };
 
 }  // namespace rhp::app

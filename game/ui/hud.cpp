@@ -167,6 +167,11 @@ void Hud::State::frame(const HudModel& model, int width, int height, bool render
     }
     ImGui::Separator();
     labelled("Input:", model.input_source.empty() ? std::string("none") : model.input_source);
+    if (!model.network.empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      labelled("Network:", model.network);
+      ImGui::PopTextWrapPos();
+    }
     layout.status = current_window_rect(height);
   }
   ImGui::End();

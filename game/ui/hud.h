@@ -31,6 +31,7 @@ struct HudModel {
   std::string lesson_step;            // "Step 2 of 5: point at the speaker", "" outside a lesson
   std::string script_line;            // the line the script is at
   std::string input_source;           // "keyboard", "gamepad: Xbox Controller"
+  std::string network;                // "rtt 52 ms, delay 3 ticks, ...", "" for a local game
   std::vector<std::string> feedback;  // the last feedback lines, oldest first
   std::string result;                 // set when the scenario has finished, else ""
 };
