@@ -16,6 +16,30 @@ namespace rhp::net {
 namespace {
 
 constexpr std::int64_t kHandshakeResendMs = 250;
+// A reliable message not acknowledged for this long means the peer is gone.
+constexpr enet_uint32 kPeerTimeoutMs = 30'000;
+constexpr enet_uint32 kRetransmitFloorMs = 200;
+
+// ENet doubles a reliable command's retransmission timeout on every loss,
+// without bound. At 25 % loss each way a round trip fails 44 % of the time, so
+// a few losses in a row push the next retry tens of seconds out: the channel
+// stalls behind it and ENet then drops the peer. Lockstep traffic wants steady
+// retries instead, so each command in flight is capped at twice the current
+// retransmission timeout. ENet has no call for it; its queues are public in enet.h.
+void cap_retransmission(ENetPeer* peer) {
+  const enet_uint32 cap =
+      std::max<enet_uint32>(2 * (peer->roundTripTime + 4 * peer->roundTripTimeVariance), kRetransmitFloorMs);
+  for (ENetListIterator it = enet_list_begin(&peer->sentReliableCommands);
+       it != enet_list_end(&peer->sentReliableCommands); it = enet_list_next(it)) {
+    auto* command = reinterpret_cast<ENetOutgoingCommand*>(it);
+    if (command->roundTripTimeout > cap) command->roundTripTimeout = cap;
+  }
+  if (!enet_list_empty(&peer->sentReliableCommands)) {
+    auto* first = reinterpret_cast<ENetOutgoingCommand*>(enet_list_begin(&peer->sentReliableCommands));
+    const enet_uint32 due = first->sentTime + first->roundTripTimeout;
+    if (static_cast<std::int32_t>(due - peer->nextTimeout) < 0) peer->nextTimeout = due;
+  }
+}
 
 std::int64_t now_ms() { return steady_clock_us() / 1000; }
 
@@ -220,6 +244,8 @@ struct EnetTransport::Impl {
           return;
         }
         const PeerId id = is_host ? next_peer++ : 0;
+        // Only the time without an acknowledgement decides the peer is gone (see cap_retransmission).
+        enet_peer_timeout(e.peer, 1u << 30, kPeerTimeoutMs, kPeerTimeoutMs);
         e.peer->data = reinterpret_cast<void*>(static_cast<std::uintptr_t>(id) + 1);
         peers.emplace(id, Peer{e.peer, SealedChannel(*keys), {}, a});
         TransportEvent ev;
@@ -368,6 +394,8 @@ bool EnetTransport::send(PeerId peer, Channel channel, std::span<const std::uint
 
 void EnetTransport::service(int timeout_ms) {
   impl_->client_tick();
+  for (std::size_t i = 0; i < impl_->host->peerCount; ++i)
+    if (impl_->host->peers[i].state == ENET_PEER_STATE_CONNECTED) cap_retransmission(&impl_->host->peers[i]);
   ENetEvent e;
   // The first call may wait; then take whatever else is already there.
   int rc = enet_host_service(impl_->host, &e, static_cast<enet_uint32>(std::max(timeout_ms, 0)));

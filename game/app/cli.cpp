@@ -170,6 +170,9 @@ void add_site_options(CLI::App* c, NetOptions* o) {
   c->add_flag("--checksums", o->play.checksums, "print the sim checksum every second");
   c->add_option("--record", o->play.record, "write the game's replay file here (rhp replay FILE)");
   c->add_option("--inject-desync-at", o->inject_desync_at, "test hook: this site's sim diverges at this tick");
+  c->add_flag("--headless", o->play.headless, "no window even with a display: print the transcript");
+  c->add_option("--show-as", o->play.show_as, "with a window: show everyone as this pack at this site");
+  c->add_option("--screenshot", o->play.screenshot, "with a window: write the last frame to this PNG");
 }
 
 void add_net_common(CLI::App* c, NetOptions* o) {

@@ -4,6 +4,7 @@
 // every other site (network statistics go to stderr). `rhp host` is a server
 // and a site in one process, the site connecting to it over loopback UDP.
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 
@@ -102,6 +103,101 @@ struct SiteSide {
 
 bool seat_taken(const std::string& reason) { return reason.find(" is taken") != std::string::npos; }
 
+bool have_display() {
+  const char* display = std::getenv("DISPLAY");
+  return display != nullptr && display[0] != '\0';
+}
+
+// A site of a game across sites in a window (and, for `rhp host`, the host too).
+class NetWindowGame final : public WindowGame {
+ public:
+  NetWindowGame(SiteSide& site, HostSide* host, std::int64_t start_us)
+      : site_(site), host_(host), start_us_(start_us) {}
+  void update() override {
+    if (host_ != nullptr) {
+      host_->transport->service(0);
+      host_->host->update();
+    }
+    site_.transport->service(0);
+    site_.site->update();
+  }
+  SimWorld* world() override { return site_.game->world(); }
+  int local_seat() const override { return site_.site->seats().empty() ? -1 : site_.site->seats().front(); }
+  void submit(const symbol::Symbol& s) override {
+    if (local_seat() >= 0) site_.game->submit(local_seat(), s);
+  }
+  bool over() const override { return site_.over(); }
+  std::string failure() const override {
+    return over() && site_.site->phase() != net::LockstepSite::Phase::finished ? site_.site->reason() : "";
+  }
+  std::string network() const override {
+    const net::SiteStats st = site_.site->stats();
+    const double t = std::max(seconds_since(start_us_), 1.0);
+    char line[200];
+    std::snprintf(line, sizeof line, "rtt %d ms, delay %d ticks, behind %d, up %.0f B/s, down %.0f B/s, dropped %llu",
+                  st.rtt_ms, st.input_delay, st.ticks_behind, static_cast<double>(st.bytes_sent) / t,
+                  static_cast<double>(st.bytes_received) / t,
+                  static_cast<unsigned long long>(st.malformed + st.unexpected));
+    return line;
+  }
+
+ private:
+  SiteSide& site_;
+  HostSide* host_;
+  std::int64_t start_us_;
+};
+
+// A replay in a window, at the game's own pace, from one participant's seat.
+class ReplayWindowGame final : public WindowGame {
+ public:
+  ReplayWindowGame(const net::Replay& replay, std::unique_ptr<SimWorld> world, int view)
+      : replay_(replay), world_(std::move(world)), view_(view), start_us_(net::steady_clock_us()) {}
+  void update() override {
+    const auto due = static_cast<std::int32_t>((net::steady_clock_us() - start_us_) / net::kTickUs);
+    while (!over() && played_ < due) step();
+  }
+  SimWorld* world() override { return world_.get(); }
+  int local_seat() const override { return -1; }
+  int view_seat() const override { return view_; }
+  bool over() const override { return segment_ >= replay_.segments.size() || !failure_.empty(); }
+  std::string failure() const override { return failure_; }
+
+ private:
+  // One tick of the replay: a segment's state first, then its commands tick by tick.
+  void step() {
+    ++played_;
+    const auto& seg = replay_.segments[segment_];
+    if (next_ == 0 && !loaded_ && !seg.state.empty()) {
+      loaded_ = true;
+      if (auto st = world_->load(seg.state); !st.ok()) failure_ = st.error().message;
+      return;
+    }
+    const std::int32_t until =
+        segment_ + 1 < replay_.segments.size() ? replay_.segments[segment_ + 1].start_tick : replay_.last_tick;
+    if (world_->tick() >= until) {
+      ++segment_;
+      next_ = 0;
+      loaded_ = false;
+      return;
+    }
+    const std::int32_t t = world_->tick() + 1;
+    tick_.clear();
+    while (next_ < seg.commands.size() && seg.commands[next_].tick == t) tick_.push_back(seg.commands[next_++]);
+    world_->advance(t, tick_);
+  }
+
+  const net::Replay& replay_;
+  std::unique_ptr<SimWorld> world_;
+  int view_;
+  std::int64_t start_us_;
+  std::int32_t played_ = 0;
+  std::size_t segment_ = 0;
+  std::size_t next_ = 0;
+  bool loaded_ = false;
+  std::vector<net::TurnCommand> tick_;
+  std::string failure_;
+};
+
 }  // namespace
 
 int run_server(const NetOptions& o) {
@@ -157,6 +253,18 @@ int run_join(const NetOptions& o) {
       return 1;
     }
     SiteSide& s = side.value();
+    if (!o.bot && !o.play.headless && have_display()) {
+      NetWindowGame game(s, nullptr, start);
+      WindowSettings ws;
+      ws.command = "rhp join";
+      ws.show_as = o.play.show_as;
+      ws.screenshot = o.play.screenshot;
+      const int rc = run_window(game, ws, models.value());
+      if (rc != 2) {
+        if (s.site->phase() == net::LockstepSite::Phase::finished) s.game->print_result(stdout);
+        return rc;
+      }
+    }
     std::int64_t next_stats = net::steady_clock_us() + 1'000'000;
     while (!s.over()) {
       s.transport->service(2);
@@ -213,6 +321,14 @@ int run_host(const NetOptions& o) {
   SiteSide& s = site_side.value();
   const std::int64_t start = net::steady_clock_us();
   std::int64_t next_stats = start + 1'000'000;
+  if (!o.bot && !o.play.headless && have_display()) {
+    NetWindowGame game(s, &h, start);
+    WindowSettings ws;
+    ws.command = "rhp host";
+    ws.show_as = o.play.show_as;
+    ws.screenshot = o.play.screenshot;
+    run_window(game, ws, models.value());
+  }
   while (h.running() && !s.over()) {
     h.transport->service(1);
     h.host->update();
@@ -247,7 +363,21 @@ int run_replay(const ReplayOptions& o) {
     std::fprintf(stderr, "rhp replay: %s\n", (!replay.ok() ? replay.error() : models.error()).message.c_str());
     return 1;
   }
-  return replay_headless(replay.value(), models.value(), o.checksums);
+  if (o.headless || !have_display()) return replay_headless(replay.value(), models.value(), o.checksums);
+  auto world = host_world(replay_options(replay.value()), models.value());
+  if (!world.ok()) {
+    std::fprintf(stderr, "rhp replay: %s\n", world.error().message.c_str());
+    return 1;
+  }
+  ReplayWindowGame game(replay.value(), std::move(world).value(), o.view);
+  WindowSettings ws;
+  ws.command = "rhp replay";
+  ws.screenshot = o.screenshot;
+  const int rc = run_window(game, ws, models.value());
+  if (rc == 2) return replay_headless(replay.value(), models.value(), o.checksums);
+  const auto& sim = game.world()->session().sim();
+  std::printf("ticks: %d, checksum: %016llx\n", sim.tick(), static_cast<unsigned long long>(sim.checksum()));
+  return rc;
 }
 
 }  // namespace rhp::app
