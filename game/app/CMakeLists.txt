@@ -2,7 +2,7 @@
 # (render scenes, site assets) without going through a process; main.cpp only
 # dispatches.
 add_library(game_app STATIC alloc_counter.cpp asset_dir.cpp bench_command.cpp cli.cpp demo_command.cpp pack_command.cpp
-  lockstep_game.cpp net_command.cpp play_command.cpp play_session.cpp play_window.cpp
+  lockstep_game.cpp net_bench_command.cpp net_command.cpp play_command.cpp play_session.cpp play_window.cpp
   render_command.cpp render_scene.cpp sim_bench_command.cpp site_assets.cpp)
 add_library(game::app ALIAS game_app)
 # The engine build the lockstep's version gate compares: version and commit.

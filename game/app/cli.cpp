@@ -23,6 +23,7 @@ struct AllOptions {
   NetOptions host;
   NetOptions join;
   ReplayOptions replay;
+  NetBenchOptions net_bench;
 };
 
 void add_demo(CLI::App& app, int& code, AllOptions& all) {
@@ -90,6 +91,26 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
   rd->add_flag("--json", d->json, "one JSON line");
   rd->add_option("--min-time", d->min_time_s, "seconds to run at least")->check(CLI::PositiveNumber);
   rd->callback([d, &code] { code = run_render_bench(*d); });
+
+  NetBenchOptions* n = &all.net_bench;
+  auto* nb = bench->add_subcommand(
+      "net",
+      "a real game over ENet in one process: bytes per participant, command delay, host CPU, late join");
+  nb->add_option("--scenario", n->scenario, "free_play, pointing or lesson:<name>");
+  nb->add_option("--participants", n->participants, "participants, one site each (bots)")
+      ->check(CLI::Range(1, 64));
+  nb->add_option("--seconds", n->seconds, "seconds measured with the bots acting")->check(CLI::Range(1, 600));
+  nb->add_option("--idle-seconds", n->idle_seconds, "then seconds with the bots silent (default: --seconds)")
+      ->check(CLI::Range(0, 600));
+  nb->add_option("--rtt-ms", n->rtt_ms, "round trip added by a UDP proxy per site")
+      ->check(CLI::Range(0, 2000));
+  nb->add_option("--jitter-ms", n->jitter_ms, "jitter added each way")->check(CLI::Range(0, 1000));
+  nb->add_option("--late-join-after-seconds", n->late_join_after_seconds,
+                 "estimate a late joiner's catch-up this far into a game")
+      ->check(CLI::Range(1, 36000));
+  nb->add_option("--seed", n->seed, "seed of the room");
+  nb->add_flag("--json", n->json, "one JSON line per measurement");
+  nb->callback([n, &code] { code = run_net_bench(*n); });
 }
 
 void add_pack(CLI::App& app, int& code, AllOptions& all) {

@@ -127,4 +127,18 @@ struct ReplayOptions {
 };
 int run_replay(const ReplayOptions& o);
 
+// `rhp bench net` (net_bench_command.cpp): a real game over ENet in one process.
+struct NetBenchOptions {
+  std::string scenario = "free_play";
+  int participants = 4;             // one site each, bots in every seat
+  int seconds = 10;                 // measured with the bots acting
+  int idle_seconds = -1;            // then measured with them silent (-1: as long as --seconds; 0: none)
+  int rtt_ms = 0;                   // > 0: each site through a UdpConditioner, RTT/2 each way
+  int jitter_ms = 0;                // added per direction, uniform in [0, J]
+  int late_join_after_seconds = 0;  // > 0: estimate a late joiner's catch-up this far into a game instead
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+int run_net_bench(const NetBenchOptions& o);
+
 }  // namespace rhp::app
