@@ -137,21 +137,27 @@ struct Sample {
   std::vector<net::LinkStats> site_link;
   double host_cpu_us = 0.0;
   double host_sim_cpu_us = 0.0;
+  std::uint64_t host_updates = 0;
 };
 
 struct Window {
   std::string phase;
   double seconds = 0.0;
   int participants = 0;
-  // Bytes per participant per second; host side = host total / participants.
-  double host_wire_out = 0.0, host_wire_in = 0.0;
+  // Bytes per participant per second; the host's side is its total / participants.
+  // Wire bytes are counted where they are received: EnetTransport's
+  // wire_bytes_sent counts only the handshake datagrams it sends itself, not
+  // ENet's, while wire_bytes_received counts every datagram (the intercept hook
+  // sees them all). On a lossless loopback what one end received the other sent.
+  double host_wire_out = 0.0;  // the sum of what the sites received
+  double host_wire_in = 0.0;   // = the mean site's upload
   double host_app_out = 0.0, host_app_in = 0.0;
-  double site_wire_up = 0.0, site_wire_down = 0.0;  // mean over sites
-  double site_wire_up_max = 0.0, site_wire_down_max = 0.0;
+  double site_wire_down = 0.0, site_wire_down_max = 0.0;
   double site_app_up = 0.0, site_app_down = 0.0;
   std::int32_t ticks = 0;
   double host_us_per_tick = 0.0;
   double host_sim_us_per_tick = 0.0;
+  double host_updates_per_tick = 0.0;
 };
 
 Window window(const std::string& phase, const Sample& a, const Sample& b, int n) {
@@ -160,30 +166,27 @@ Window window(const std::string& phase, const Sample& a, const Sample& b, int n)
   w.participants = n;
   w.seconds = static_cast<double>(b.at_us - a.at_us) / 1e6;
   const double per = 1.0 / (w.seconds * n);
-  w.host_wire_out = static_cast<double>(b.host_wire.wire_bytes_sent - a.host_wire.wire_bytes_sent) * per;
   w.host_wire_in =
       static_cast<double>(b.host_wire.wire_bytes_received - a.host_wire.wire_bytes_received) * per;
   w.host_app_out = static_cast<double>(b.host.bytes_sent - a.host.bytes_sent) * per;
   w.host_app_in = static_cast<double>(b.host.bytes_received - a.host.bytes_received) * per;
   for (std::size_t i = 0; i < b.site_wire.size(); ++i) {
-    const double up =
-        static_cast<double>(b.site_wire[i].wire_bytes_sent - a.site_wire[i].wire_bytes_sent) / w.seconds;
     const double down =
         static_cast<double>(b.site_wire[i].wire_bytes_received - a.site_wire[i].wire_bytes_received) /
         w.seconds;
-    w.site_wire_up += up / n;
     w.site_wire_down += down / n;
-    w.site_wire_up_max = std::max(w.site_wire_up_max, up);
     w.site_wire_down_max = std::max(w.site_wire_down_max, down);
     w.site_app_up +=
         static_cast<double>(b.site_link[i].bytes_sent - a.site_link[i].bytes_sent) / w.seconds / n;
     w.site_app_down +=
         static_cast<double>(b.site_link[i].bytes_received - a.site_link[i].bytes_received) / w.seconds / n;
   }
+  w.host_wire_out = w.site_wire_down;
   w.ticks = b.host.closed_tick - a.host.closed_tick;
   if (w.ticks > 0) {
     w.host_us_per_tick = (b.host_cpu_us - a.host_cpu_us) / w.ticks;
     w.host_sim_us_per_tick = (b.host_sim_cpu_us - a.host_sim_cpu_us) / w.ticks;
+    w.host_updates_per_tick = static_cast<double>(b.host_updates - a.host_updates) / w.ticks;
   }
   return w;
 }
@@ -258,12 +261,14 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
   }
 
   double host_cpu_us = 0.0;
+  std::uint64_t host_updates = 0;
   // One round: the host, then every site. The host's share is timed alone.
   auto step = [&] {
     const double t0 = thread_cpu_us();
     host_transport.service(0);
     host.update();
     host_cpu_us += thread_cpu_us() - t0;
+    ++host_updates;
     for (auto& s : sites) {
       s->transport->service(0);
       s->site->update();
@@ -295,6 +300,7 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
     }
     x.host_cpu_us = host_cpu_us;
     x.host_sim_cpu_us = timed.cpu_us;
+    x.host_updates = host_updates;
     return x;
   };
   // Runs the loop until `until_us`; false when a site dropped out.
@@ -362,12 +368,13 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
           "\"jitter_ms\":%d,\"seconds\":%.2f,\"ticks\":%d,"
           "\"host_wire_out_bps_per_participant\":%.1f,\"host_wire_in_bps_per_participant\":%.1f,"
           "\"host_app_out_bps_per_participant\":%.1f,\"host_app_in_bps_per_participant\":%.1f,"
-          "\"site_wire_up_bps\":%.1f,\"site_wire_down_bps\":%.1f,\"site_wire_up_bps_max\":%.1f,"
-          "\"site_wire_down_bps_max\":%.1f,\"site_app_up_bps\":%.1f,\"site_app_down_bps\":%.1f,"
-          "\"host_cpu_us_per_tick\":%.2f,\"host_sim_cpu_us_per_tick\":%.2f",
+          "\"site_wire_up_bps\":%.1f,\"site_wire_down_bps\":%.1f,\"site_wire_down_bps_max\":%.1f,"
+          "\"site_app_up_bps\":%.1f,\"site_app_down_bps\":%.1f,"
+          "\"host_cpu_us_per_tick\":%.2f,\"host_sim_cpu_us_per_tick\":%.2f,\"host_updates_per_tick\":%.1f",
           w.phase.c_str(), o.scenario.c_str(), n, o.rtt_ms, o.jitter_ms, w.seconds, w.ticks, w.host_wire_out,
-          w.host_wire_in, w.host_app_out, w.host_app_in, w.site_wire_up, w.site_wire_down, w.site_wire_up_max,
-          w.site_wire_down_max, w.site_app_up, w.site_app_down, w.host_us_per_tick, w.host_sim_us_per_tick);
+          w.host_wire_in, w.host_app_out, w.host_app_in, w.host_wire_in, w.site_wire_down,
+          w.site_wire_down_max, w.site_app_up, w.site_app_down, w.host_us_per_tick, w.host_sim_us_per_tick,
+          w.host_updates_per_tick);
       if (w.phase == "play")
         std::printf(
             ",\"command_delay_ms_median\":%.2f,\"command_delay_ms_p95\":%.2f,\"command_delay_ms_max\":%.2f,"
@@ -389,18 +396,22 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
     if (windows.size() > 1) std::printf(" %12.0f", windows[1].*field);
     std::printf("\n");
   };
-  row("host wire out / participant", &Window::host_wire_out);
-  row("host wire in / participant", &Window::host_wire_in);
+  row("host wire out / participant (a)", &Window::host_wire_out);
+  row("host wire in / participant (b)", &Window::host_wire_in);
   row("host app out / participant", &Window::host_app_out);
   row("host app in / participant", &Window::host_app_in);
-  row("site wire up (mean)", &Window::site_wire_up);
   row("site wire down (mean)", &Window::site_wire_down);
-  row("site wire up (max)", &Window::site_wire_up_max);
   row("site wire down (max)", &Window::site_wire_down_max);
   row("site app up (mean)", &Window::site_app_up);
   row("site app down (mean)", &Window::site_app_down);
-  row("host CPU us per tick", &Window::host_us_per_tick);
+  row("host CPU us per tick (c)", &Window::host_us_per_tick);
   row("  of which the host's sim", &Window::host_sim_us_per_tick);
+  row("host updates per tick", &Window::host_updates_per_tick);
+  std::printf(
+      "  (a) counted as received at the sites; (b) = the mean site's upload; wire = every UDP datagram, "
+      "ENet\n"
+      "      headers, acks and pings included; app = sealed lockstep messages (LinkStats)\n"
+      "  (c) thread CPU in the host's transport service + LockstepHost::update, the host's sim included\n");
   std::printf("  command delay, submitted -> executed at its site, pooled over %zu commands of %d sites:\n",
               delay.samples, n);
   std::printf(
