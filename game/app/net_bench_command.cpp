@@ -526,7 +526,9 @@ int run_late_join_bench(const NetBenchOptions& o, const SiteModels& models, cons
     }
     connect_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    const std::uint64_t wire0 = host_end.counters().wire_bytes_sent + site_end.counters().wire_bytes_sent;
+    // Counted as received (see Window): the snapshot's datagrams and their acks.
+    const std::uint64_t wire0 =
+        host_end.counters().wire_bytes_received + site_end.counters().wire_bytes_received;
 
     t0 = std::chrono::steady_clock::now();
     host_end.send(static_cast<net::PeerId>(peer), net::Channel::snapshot, message);
@@ -548,7 +550,7 @@ int run_late_join_bench(const NetBenchOptions& o, const SiteModels& models, cons
     auto decoded = net::decode(received);
     transfer_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    wire_bytes = host_end.counters().wire_bytes_sent + site_end.counters().wire_bytes_sent - wire0;
+    wire_bytes = host_end.counters().wire_bytes_received + site_end.counters().wire_bytes_received - wire0;
     const auto* got = decoded.ok() ? std::get_if<net::Snapshot>(&decoded.value()) : nullptr;
     if (got == nullptr) {
       std::fprintf(stderr, "rhp bench net: the received snapshot did not decode\n");
