@@ -115,7 +115,7 @@ set_tests_properties(e2e.play_unknown_behavior PROPERTIES
   PASS_REGULAR_EXPRESSION "pointing_game.lua: its behavior model: .*nosuch.json")
 
 # `rhp bench net`: a real game over ENet on loopback, 3 sites, bots acting then silent.
-add_test(NAME e2e.bench_net_json COMMAND rhp bench net --participants 3 --seconds 3 --idle-seconds 2 --json)
+add_test(NAME e2e.bench_net_json COMMAND rhp bench net --participants 3 --seconds 3 --json)
 set_tests_properties(e2e.bench_net_json PROPERTIES
   PASS_REGULAR_EXPRESSION "\\{\"benchmark\":\"net\",\"phase\":\"play\",.*\"participants\":3,.*\"host_wire_out_bps_per_participant\":[1-9][0-9.]*,.*\"command_delay_ms_median\":[0-9.]+.*\n\\{\"benchmark\":\"net\",\"phase\":\"idle\""
   FAIL_REGULAR_EXPRESSION "RHP_ASSERT")
