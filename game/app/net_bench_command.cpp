@@ -191,6 +191,13 @@ Window window(const std::string& phase, const Sample& a, const Sample& b, int n)
   return w;
 }
 
+struct Rejoin {
+  std::int32_t tick = 0;        // the host's world when the joiner connected
+  std::size_t state_bytes = 0;  // its save then: what the join snapshot carries
+  double playing_ms = -1.0;     // connect → snapshot loaded (handshake, Hello/Welcome/Ready, transfer)
+  double caught_up_ms = -1.0;   // connect → executed as far as another site
+};
+
 int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net::RoomKey& key) {
   const int n = o.participants;
   const int idle_seconds = o.idle_seconds < 0 ? o.seconds : o.idle_seconds;
@@ -219,8 +226,8 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
   net::LockstepHost host(hc, host_transport, timed, net::steady_clock_us);
 
   bool bots_on = true;
-  std::vector<std::unique_ptr<BenchSite>> sites;
-  for (int i = 0; i < n; ++i) {
+  // Site `seat`: its own proxy (when an RTT is asked for), ENet end, game and lockstep.
+  auto make_site = [&](int seat) -> Expected<std::unique_ptr<BenchSite>> {
     auto s = std::make_unique<BenchSite>();
     std::uint16_t port = host_transport.port();
     if (o.rtt_ms > 0 || o.jitter_ms > 0) {
@@ -231,20 +238,14 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
       cc.down.latency_ms = o.rtt_ms - o.rtt_ms / 2;
       cc.up.jitter_ms = o.jitter_ms;
       cc.down.jitter_ms = o.jitter_ms;
-      cc.seed = o.seed + static_cast<std::uint64_t>(i);
+      cc.seed = o.seed + static_cast<std::uint64_t>(seat);
       auto c = net::UdpConditioner::start(cc);
-      if (!c.ok()) {
-        std::fprintf(stderr, "rhp bench net: site %d: %s\n", i, c.error().message.c_str());
-        return 1;
-      }
+      if (!c.ok()) return c.error();
       s->conditioner = std::move(c).value();
       port = s->conditioner->port();
     }
     auto t = net::EnetTransport::connect({"127.0.0.1", port, key, 10'000});
-    if (!t.ok()) {
-      std::fprintf(stderr, "rhp bench net: site %d: %s\n", i, t.error().message.c_str());
-      return 1;
-    }
+    if (!t.ok()) return t.error();
     s->transport = std::move(t).value();
     SiteGame::Config gc;
     gc.options = play;
@@ -252,12 +253,21 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
     s->game = std::make_unique<SiteGame>(gc, models);
     net::SiteConfig sc;
     sc.build = build_id();
-    sc.name = "bench-" + std::to_string(i);
-    sc.seats = {static_cast<std::int8_t>(i)};
+    sc.name = "bench-" + std::to_string(seat);
+    sc.seats = {static_cast<std::int8_t>(seat)};
     s->site = std::make_unique<net::LockstepSite>(sc, *s->transport, bench_opener(*s, bots_on),
                                                   net::steady_clock_us);
     s->game->attach(*s->site);
-    sites.push_back(std::move(s));
+    return s;
+  };
+  std::vector<std::unique_ptr<BenchSite>> sites;
+  for (int i = 0; i < n; ++i) {
+    auto s = make_site(i);
+    if (!s.ok()) {
+      std::fprintf(stderr, "rhp bench net: site %d: %s\n", i, s.error().message.c_str());
+      return 1;
+    }
+    sites.push_back(std::move(s).value());
   }
 
   double host_cpu_us = 0.0;
@@ -361,6 +371,49 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
   const Spread lockstep_p95 = spread(site_p95s);
   const net::HostStats hs = host.stats();
 
+  // A real late join through LockstepHost's own path: seat 0's site leaves
+  // (an ENet disconnect, so the host frees the seat at once) and a new site
+  // asks for it; the host sends it the snapshot of its world as it is now.
+  Rejoin rejoin;
+  if (n >= 2) {
+    std::unique_ptr<BenchSite> leaving = std::move(sites.front());
+    sites.erase(sites.begin());
+    leaving->transport->disconnect(0);
+    const std::int64_t leave_deadline = net::steady_clock_us() + 5'000'000;
+    while (host.stats().sites == n && net::steady_clock_us() < leave_deadline) {
+      leaving->transport->service(0);
+      step();
+    }
+    leaving.reset();
+    std::vector<std::uint8_t> state;
+    if (timed.save(state).ok()) rejoin.state_bytes = state.size();
+    rejoin.tick = timed.tick();
+    const std::int64_t t0 = net::steady_clock_us();
+    auto joiner = make_site(0);
+    if (!joiner.ok()) {
+      std::fprintf(stderr, "rhp bench net: the late joiner: %s\n", joiner.error().message.c_str());
+      return 1;
+    }
+    BenchSite& j = *joiner.value();
+    sites.insert(sites.begin(), std::move(joiner).value());
+    const net::LockstepSite& other = *sites.back()->site;
+    while (net::steady_clock_us() - t0 < kJoinTimeoutUs) {
+      step();
+      if (rejoin.playing_ms < 0 && j.site->phase() == net::LockstepSite::Phase::playing)
+        rejoin.playing_ms = static_cast<double>(net::steady_clock_us() - t0) / 1000.0;
+      if (rejoin.playing_ms >= 0 && j.site->stats().executed >= other.stats().executed) {
+        rejoin.caught_up_ms = static_cast<double>(net::steady_clock_us() - t0) / 1000.0;
+        break;
+      }
+      if (failed_site() != nullptr) break;
+    }
+    if (rejoin.caught_up_ms < 0) {
+      std::fprintf(stderr, "rhp bench net: the late joiner did not catch up: %s (%s)\n",
+                   net::phase_name(j.site->phase()), j.site->reason().c_str());
+      return 1;
+    }
+  }
+
   if (o.json) {
     for (const auto& w : windows) {
       std::printf(
@@ -384,6 +437,12 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
             static_cast<unsigned long long>(hs.desyncs));
       std::printf("}\n");
     }
+    if (rejoin.caught_up_ms >= 0)
+      std::printf(
+          "{\"benchmark\":\"net\",\"phase\":\"rejoin\",\"participants\":%d,\"rtt_ms\":%d,\"jitter_ms\":%d,"
+          "\"tick\":%d,\"state_bytes\":%zu,\"connect_to_playing_ms\":%.2f,\"connect_to_caught_up_ms\":%.2f}"
+          "\n",
+          n, o.rtt_ms, o.jitter_ms, rejoin.tick, rejoin.state_bytes, rejoin.playing_ms, rejoin.caught_up_ms);
     return 0;
   }
   std::printf("net: %s, %d participants (one site each, bots), RTT %d ms (jitter %d) %s, joined in %.1f s\n",
@@ -422,6 +481,12 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
               lockstep_median.max,
               site_p95s.empty() ? 0.0 : *std::min_element(site_p95s.begin(), site_p95s.end()),
               lockstep_p95.max);
+  if (rejoin.caught_up_ms >= 0)
+    std::printf(
+        "  late join at tick %d (seat 0 left, a new site took it; a %zu-byte state): connect -> playing %.1f "
+        "ms, "
+        "-> caught up %.1f ms\n",
+        rejoin.tick, rejoin.state_bytes, rejoin.playing_ms, rejoin.caught_up_ms);
   std::printf("  desyncs %llu, snapshots sent %llu\n", static_cast<unsigned long long>(hs.desyncs),
               static_cast<unsigned long long>(hs.snapshots_sent));
   return 0;
