@@ -5,7 +5,9 @@
 // ENet host stays on the thread that made it. It reports the wire bytes per
 // participant with the bots acting and then with them silent, the delay from
 // a command's submission to its execution at its own site, and the host's CPU
-// per tick. `--late-join-after-seconds` estimates a late joiner's catch-up.
+// per tick; at the end seat 0's site leaves and a new one takes its seat, the
+// host's real late-join path. `--late-join-after-seconds` estimates the same
+// for a world an hour in, from its parts (a host cannot start at a later tick).
 #include <time.h>
 
 #include <algorithm>
