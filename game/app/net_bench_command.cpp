@@ -160,6 +160,9 @@ struct Window {
   double host_us_per_tick = 0.0;
   double host_sim_us_per_tick = 0.0;
   double host_updates_per_tick = 0.0;
+  // Per tick depends on how often the loop polls (a busy machine polls less);
+  // per update is the steadier figure of the two.
+  double host_us_per_update = 0.0;
 };
 
 Window window(const std::string& phase, const Sample& a, const Sample& b, int n) {
@@ -189,6 +192,9 @@ Window window(const std::string& phase, const Sample& a, const Sample& b, int n)
     w.host_us_per_tick = (b.host_cpu_us - a.host_cpu_us) / w.ticks;
     w.host_sim_us_per_tick = (b.host_sim_cpu_us - a.host_sim_cpu_us) / w.ticks;
     w.host_updates_per_tick = static_cast<double>(b.host_updates - a.host_updates) / w.ticks;
+    if (b.host_updates > a.host_updates)
+      w.host_us_per_update =
+          (b.host_cpu_us - a.host_cpu_us) / static_cast<double>(b.host_updates - a.host_updates);
   }
   return w;
 }
@@ -425,11 +431,12 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
           "\"host_app_out_bps_per_participant\":%.1f,\"host_app_in_bps_per_participant\":%.1f,"
           "\"site_wire_up_bps\":%.1f,\"site_wire_down_bps\":%.1f,\"site_wire_down_bps_max\":%.1f,"
           "\"site_app_up_bps\":%.1f,\"site_app_down_bps\":%.1f,"
-          "\"host_cpu_us_per_tick\":%.2f,\"host_sim_cpu_us_per_tick\":%.2f,\"host_updates_per_tick\":%.1f",
+          "\"host_cpu_us_per_tick\":%.2f,\"host_sim_cpu_us_per_tick\":%.2f,\"host_updates_per_tick\":%.1f,"
+          "\"host_cpu_us_per_update\":%.2f",
           w.phase.c_str(), o.scenario.c_str(), n, o.rtt_ms, o.jitter_ms, w.seconds, w.ticks, w.host_wire_out,
           w.host_wire_in, w.host_app_out, w.host_app_in, w.host_wire_in, w.site_wire_down,
           w.site_wire_down_max, w.site_app_up, w.site_app_down, w.host_us_per_tick, w.host_sim_us_per_tick,
-          w.host_updates_per_tick);
+          w.host_updates_per_tick, w.host_us_per_update);
       if (w.phase == "play")
         std::printf(
             ",\"command_delay_ms_median\":%.2f,\"command_delay_ms_p95\":%.2f,\"command_delay_ms_max\":%.2f,"
@@ -468,6 +475,7 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
   row("host CPU us per tick (c)", &Window::host_us_per_tick);
   row("  of which the host's sim", &Window::host_sim_us_per_tick);
   row("host updates per tick", &Window::host_updates_per_tick);
+  row("host CPU us per update (c)", &Window::host_us_per_update);
   std::printf(
       "  (a) counted as received at the sites; (b) = the mean site's upload; wire = every UDP datagram, "
       "ENet\n"
