@@ -146,3 +146,9 @@ if(NOT RHP_LIBFUZZER)
   add_test(NAME e2e.net_intruders COMMAND ${net_dir}/intruders.sh $<TARGET_FILE:rhp> ${net_work}/intruders 7960)
   set_tests_properties(e2e.net_intruders PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "wrong code refused")
 endif()
+
+# `rhp bench net`: a real game over ENet on loopback, 3 sites, bots acting then silent.
+add_test(NAME e2e.bench_net_json COMMAND rhp bench net --participants 3 --seconds 3 --json)
+set_tests_properties(e2e.bench_net_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\\{\"benchmark\":\"net\",\"phase\":\"play\",.*\"participants\":3,.*\"host_wire_out_bps_per_participant\":[1-9][0-9.]*,.*\"command_delay_ms_median\":[0-9.]+.*\n\\{\"benchmark\":\"net\",\"phase\":\"idle\""
+  FAIL_REGULAR_EXPRESSION "RHP_ASSERT")
