@@ -59,6 +59,8 @@ LockstepHost::LockstepHost(HostConfig config, Transport& transport, World& world
   seat_owner_.assign(config_.setup.players, -1);
   last_assigned_.assign(config_.setup.players, 0);
   input_delay_ = config_.min_input_delay;
+  // A world restored from a save starts the game clock at its tick (a session resumed).
+  closed_tick_ = world_.tick();
 }
 
 std::int64_t LockstepHost::game_time_us() const { return started_ ? clock_() - start_us_ : -1; }
@@ -199,7 +201,7 @@ void LockstepHost::on_ready(PeerId peer, Site& site, const Ready& m) {
 
 void LockstepHost::start() {
   started_ = true;
-  start_us_ = clock_();
+  start_us_ = clock_() - std::int64_t{world_.tick()} * kTickUs;
   log_info("net", "host: every seat is taken; the game starts");
   for (const auto& [peer, site] : sites_)
     if (site.phase == Site::Phase::playing) send_snapshot(peer, Snapshot::Reason::join, -1);

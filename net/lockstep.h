@@ -78,7 +78,8 @@ struct HostStats {
 
 class LockstepHost {
  public:
-  // `transport`, `world` and `clock` must outlive the host. The world is at tick 0.
+  // `transport`, `world` and `clock` must outlive the host. The game's clock
+  // starts at the world's tick (0 for a new game, later for a resumed one).
   LockstepHost(HostConfig config, Transport& transport, World& world, Clock clock);
 
   // One step of the host loop: take in messages, answer joins, schedule

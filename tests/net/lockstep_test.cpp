@@ -200,6 +200,44 @@ TEST(Lockstep, ALateSiteGetsASnapshotAndMatches) {
   EXPECT_GE(room.host->stats().snapshots_sent, 3u);
 }
 
+TEST(Lockstep, AHostResumedLateStartsItsClockAtItsWorldsTick) {
+  ChainWorld resumed;
+  std::vector<TurnCommand> none;
+  for (std::int32_t t = 1; t <= 3000; ++t) resumed.advance(t, none);
+  Room room(1, 4000);
+  ASSERT_TRUE(room.host_world.load([&] {
+                std::vector<std::uint8_t> s;
+                EXPECT_TRUE(resumed.save(s).ok());
+                return s;
+              }())
+                  .ok());
+  // A host made after the load sees tick 3000 as its start.
+  HostConfig hc;
+  hc.setup = {"chain", 1, 7, 4000, {}};
+  hc.fingerprint = fingerprint();
+  LoopbackNetwork network;
+  auto host_end = network.listen();
+  LockstepHost host(hc, *host_end, room.host_world, room.clock());
+  auto site_end = network.connect();
+  ChainWorld site_world;
+  SiteConfig sc;
+  sc.build = "test-build";
+  sc.seats = {0};
+  LockstepSite site(
+      sc, *site_end, [&](const Welcome&) -> Expected<OpenedGame> { return OpenedGame{&site_world, fingerprint()}; },
+      room.clock());
+  for (int i = 0; i < 60; ++i) {
+    room.now_us += kTickUs;
+    host.update();
+    site.update();
+  }
+  EXPECT_GE(site_world.tick(), 3040);
+  EXPECT_LE(site_world.tick(), 3062);
+  // It started from the host's tick-3000 state: the same chain, no command since.
+  EXPECT_EQ(site_world.checksum() ^ static_cast<std::uint64_t>(site_world.tick()),
+            resumed.checksum() ^ std::uint64_t{3000});
+}
+
 TEST(Lockstep, ADivergedSiteIsDetectedReloadedAndBackInStep) {
   Room room(3, 600);
   for (int s = 0; s < 3; ++s) room.add_site(static_cast<std::int8_t>(s));
