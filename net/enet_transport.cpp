@@ -216,9 +216,10 @@ struct EnetTransport::Impl {
       ev.kind = TransportEvent::Kind::disconnected;
       ev.peer = 0;
       events.push_back(std::move(ev));
-      log_warn("net", handshake->complete()          ? "enet: the host did not accept the connection in time"
-                      : counters.handshakes_refused ? "enet: the host there has another room code (check --room)"
-                                                    : "enet: no answer from a host at that address");
+      log_warn("net", handshake->complete() ? "enet: the host did not accept the connection in time"
+                      : counters.handshakes_refused
+                          ? "enet: the host there has another room code (check --room)"
+                          : "enet: no answer from a host at that address");
       return;
     }
     // Datagrams get lost: resend the knock (or the proof) until connected.
@@ -314,9 +315,9 @@ Expected<ENetHost*> make_host(const ENetAddress* address, std::size_t peers, Ene
   if (auto st = init_enet(); !st.ok()) return st.error();
   ENetHost* host = enet_host_create(address, peers, kChannelCount, 0, 0);
   if (host == nullptr)
-    return fail(address != nullptr ? "ENet: cannot listen on UDP port " + std::to_string(address->port) +
-                                         " (in use?)"
-                                   : "ENet: cannot create a UDP socket");
+    return fail(address != nullptr
+                    ? "ENet: cannot listen on UDP port " + std::to_string(address->port) + " (in use?)"
+                    : "ENet: cannot create a UDP socket");
   // Bounded buffers: one message is at most a sealed kMaxMessageBytes.
   host->maximumPacketSize = kMaxSealedBytes;
   host->maximumWaitingData = 4 * kMaxSealedBytes;

@@ -13,14 +13,14 @@ namespace rhp::net {
 
 namespace {
 
-constexpr std::size_t kStatesKept = 8;        // report-tick states kept for desync dumps
-constexpr std::size_t kChecksumsKept = 256;   // report ticks the host can still compare (~4 min)
+constexpr std::size_t kStatesKept = 8;       // report-tick states kept for desync dumps
+constexpr std::size_t kChecksumsKept = 256;  // report ticks the host can still compare (~4 min)
 constexpr std::size_t kDelaySamples = 4096;
 constexpr std::size_t kClockSamples = 16;
-constexpr std::size_t kMarginWindow = 90;     // updates of bundle margin remembered
+constexpr std::size_t kMarginWindow = 90;  // updates of bundle margin remembered
 constexpr std::int64_t kPingIntervalUs = 250'000;
 constexpr std::int64_t kSeatTakeoverUs = 3'000'000;  // 12 pings missed in a row
-constexpr std::int64_t kLagStepUs = 500'000;  // the play-out lag moves one tick per this much time
+constexpr std::int64_t kLagStepUs = 500'000;         // the play-out lag moves one tick per this much time
 // Ticks a site may have buffered ahead of what it ran (a lagging site catching up).
 constexpr std::size_t kMaxBufferedTicks = 20'000;
 
@@ -142,7 +142,8 @@ void LockstepHost::on_message(PeerId peer, std::span<const std::uint8_t> bytes) 
 
 void LockstepHost::on_hello(PeerId peer, Site& site, const Hello& m) {
   if (m.build != config_.fingerprint.build)
-    return refuse(peer, "version gate: engine build: host " + config_.fingerprint.build + ", here " + m.build);
+    return refuse(peer,
+                  "version gate: engine build: host " + config_.fingerprint.build + ", here " + m.build);
   if (m.seats.empty()) return refuse(peer, "asked for no seat");
   std::vector<std::uint8_t> granted;
   for (const std::int8_t want : m.seats) {
@@ -167,7 +168,8 @@ void LockstepHost::on_hello(PeerId peer, Site& site, const Hello& m) {
       if (clock_() - holder.last_heard_us < kSeatTakeoverUs)
         return refuse(peer, "seat " + std::to_string(seat) + " is taken");
       log_info("net", "host: seat " + std::to_string(seat) + " was silent for over " +
-                          std::to_string(kSeatTakeoverUs / 1'000'000) + " s; it goes to the site asking for it");
+                          std::to_string(kSeatTakeoverUs / 1'000'000) +
+                          " s; it goes to the site asking for it");
       const PeerId silent = static_cast<PeerId>(owner);
       release(silent);
       transport_.disconnect(silent);
@@ -267,7 +269,7 @@ void LockstepHost::on_input(PeerId peer, Site& site, const Input& m) {
 void LockstepHost::on_report(PeerId peer, Site& site, const ChecksumReport& m) {
   if (m.final) site.reported_final = true;
   auto it = checksums_.find(m.tick);
-  if (it == checksums_.end()) return;  // too old, or not a report tick of ours
+  if (it == checksums_.end()) return;                               // too old, or not a report tick of ours
   if (site.resync_from >= 0 && m.tick <= site.resync_from) return;  // sent before it reloaded
   if (it->second == m.checksum) {
     if (site.resync_from >= 0) {
@@ -309,7 +311,8 @@ void LockstepHost::adapt_input_delay() {
   }
   if (needs.empty()) return;
   std::sort(needs.begin(), needs.end());
-  const int target = std::clamp(needs[(needs.size() - 1) / 2], config_.min_input_delay, config_.max_input_delay);
+  const int target =
+      std::clamp(needs[(needs.size() - 1) / 2], config_.min_input_delay, config_.max_input_delay);
   // A steady delay beats a varying one: move one tick at a time, at most twice a second.
   if (target != input_delay_ && now_tick_ - delay_changed_tick_ >= kTicksPerSecond / 2) {
     input_delay_ += target > input_delay_ ? 1 : -1;
@@ -324,14 +327,15 @@ void LockstepHost::close_ticks() {
   const bool commands_due = next != scheduled_.end() && next->first <= target;
   // Batching idle ticks must not outrun the delay, or sites would wait for bundles.
   const bool idle_due = target - closed_tick_ >= std::min(config_.idle_bundle_ticks, input_delay_);
-  const bool end_due = end_tick_ < 0 && world_.tick() < config_.setup.end_tick &&
-                       target >= config_.setup.end_tick;
+  const bool end_due =
+      end_tick_ < 0 && world_.tick() < config_.setup.end_tick && target >= config_.setup.end_tick;
   if (!commands_due && !idle_due && !end_due) return;
   TurnBundle b;
   b.first_tick = closed_tick_ + 1;
   b.last_tick = std::min(target, b.first_tick + kMaxBundleTicks - 1);
   b.input_delay = static_cast<std::uint8_t>(input_delay_);
-  for (auto it = scheduled_.upper_bound(closed_tick_); it != scheduled_.end() && it->first <= b.last_tick; ++it)
+  for (auto it = scheduled_.upper_bound(closed_tick_); it != scheduled_.end() && it->first <= b.last_tick;
+       ++it)
     for (const auto& c : it->second) {
       if (b.commands.size() == kMaxBundleEntries) break;
       b.commands.push_back(c);
@@ -387,7 +391,10 @@ HostStats LockstepHost::stats() const {
 // ---------------------------------------------------------------- site
 
 LockstepSite::LockstepSite(SiteConfig config, Transport& transport, OpenGame open_game, Clock clock)
-    : config_(std::move(config)), transport_(transport), open_game_(std::move(open_game)), clock_(std::move(clock)) {
+    : config_(std::move(config)),
+      transport_(transport),
+      open_game_(std::move(open_game)),
+      clock_(std::move(clock)) {
   RHP_ASSERT(!config_.seats.empty() && config_.seats.size() <= kMaxSeats, "LockstepSite: seats");
 }
 
@@ -611,8 +618,7 @@ SiteStats LockstepSite::stats() const {
   s.playout_lag = playout_lag_;
   s.executed = world_ != nullptr ? world_->tick() : 0;
   s.confirmed = confirmed_;
-  if (clock_known_)
-    s.ticks_behind = static_cast<int>((clock_() + clock_offset_us_) / kTickUs) - s.executed;
+  if (clock_known_) s.ticks_behind = static_cast<int>((clock_() + clock_offset_us_) / kTickUs) - s.executed;
   const LinkStats l = transport_.link(0);
   s.bytes_sent = l.bytes_sent;
   s.bytes_received = l.bytes_received;
@@ -628,13 +634,20 @@ SiteStats LockstepSite::stats() const {
 
 const char* phase_name(LockstepSite::Phase phase) {
   switch (phase) {
-    case LockstepSite::Phase::connecting: return "connecting";
-    case LockstepSite::Phase::joining: return "joining";
-    case LockstepSite::Phase::waiting: return "waiting for the other seats";
-    case LockstepSite::Phase::playing: return "playing";
-    case LockstepSite::Phase::finished: return "finished";
-    case LockstepSite::Phase::refused: return "refused";
-    case LockstepSite::Phase::lost: return "lost";
+    case LockstepSite::Phase::connecting:
+      return "connecting";
+    case LockstepSite::Phase::joining:
+      return "joining";
+    case LockstepSite::Phase::waiting:
+      return "waiting for the other seats";
+    case LockstepSite::Phase::playing:
+      return "playing";
+    case LockstepSite::Phase::finished:
+      return "finished";
+    case LockstepSite::Phase::refused:
+      return "refused";
+    case LockstepSite::Phase::lost:
+      return "lost";
   }
   return "?";
 }

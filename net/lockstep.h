@@ -50,10 +50,10 @@ struct Percentiles {
 struct HostConfig {
   GameSetup setup;
   Fingerprint fingerprint;
-  int min_input_delay = 1;   // ticks
+  int min_input_delay = 1;  // ticks
   int max_input_delay = 20;
-  int idle_bundle_ticks = 3;  // with nothing to send, one bundle per this many ticks
-  std::string dump_dir;       // desync state dumps go here ("": not written)
+  int idle_bundle_ticks = 3;              // with nothing to send, one bundle per this many ticks
+  std::string dump_dir;                   // desync state dumps go here ("": not written)
   std::int64_t end_grace_us = 5'000'000;  // after the end, wait this long for the sites' last reports
 };
 
@@ -65,11 +65,11 @@ struct HostStats {
   std::int32_t closed_tick = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t bytes_received = 0;
-  std::uint64_t malformed = 0;      // messages that did not decode
-  std::uint64_t foreign_seat = 0;   // commands for a seat the sender does not play
-  std::uint64_t out_of_order = 0;   // replayed or skipped input sequence numbers
-  std::uint64_t unexpected = 0;     // well-formed but not valid at that point
-  std::uint64_t refused = 0;        // joins refused (seats, version gate)
+  std::uint64_t malformed = 0;     // messages that did not decode
+  std::uint64_t foreign_seat = 0;  // commands for a seat the sender does not play
+  std::uint64_t out_of_order = 0;  // replayed or skipped input sequence numbers
+  std::uint64_t unexpected = 0;    // well-formed but not valid at that point
+  std::uint64_t refused = 0;       // joins refused (seats, version gate)
   std::uint64_t desyncs = 0;
   std::uint64_t resyncs_confirmed = 0;
   std::int32_t last_recovery_ticks = -1;  // desync tick → first matching report after the reload
@@ -153,7 +153,7 @@ struct SiteConfig {
   std::string build;
   std::vector<std::int8_t> seats;  // seats asked for (-1: any)
   std::string name;
-  std::string dump_dir;            // desync state dumps ("": not written)
+  std::string dump_dir;                // desync state dumps ("": not written)
   int max_ticks_per_update = 1 << 20;  // catch-up pacing (a window keeps frames smooth)
 };
 
@@ -169,8 +169,8 @@ struct SiteStats {
   int rtt_ms = 0;
   int jitter_ms = 0;
   int input_delay = 0;
-  int playout_lag = 0;       // ticks played behind the host's clock to ride out late bundles
-  int ticks_behind = 0;      // the host's clock minus the tick this site ran
+  int playout_lag = 0;   // ticks played behind the host's clock to ride out late bundles
+  int ticks_behind = 0;  // the host's clock minus the tick this site ran
   std::int32_t executed = 0;
   std::int32_t confirmed = 0;
   std::uint64_t bytes_sent = 0;

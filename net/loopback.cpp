@@ -22,7 +22,8 @@ namespace {
 
 class LoopbackEnd final : public Transport {
  public:
-  LoopbackEnd(std::shared_ptr<LoopbackNetwork::State> state, PeerId self) : state_(std::move(state)), self_(self) {}
+  LoopbackEnd(std::shared_ptr<LoopbackNetwork::State> state, PeerId self)
+      : state_(std::move(state)), self_(self) {}
   ~LoopbackEnd() override {
     auto& me = state_->ends[self_];
     me.open = false;

@@ -33,16 +33,6 @@ const char* record_name(std::uint8_t type) {
   return nullptr;
 }
 
-void put_text(BinaryWriter& w, const std::string& s) {
-  w.varuint(s.size());
-  w.bytes({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
-}
-std::string get_text(BinaryReader& r, std::string_view field) {
-  const std::uint32_t n = r.count(kMaxTextBytes, field);
-  const auto b = r.bytes(n);
-  return {reinterpret_cast<const char*>(b.data()), b.size()};
-}
-
 // "" when the header is within the capacities the reader checks.
 std::string header_problem(const ReplayHeader& h) {
   if (h.setup.scenario.size() > kMaxTextBytes)
@@ -60,33 +50,16 @@ std::string header_problem(const ReplayHeader& h) {
 }
 
 void put_header(BinaryWriter& w, const ReplayHeader& h) {
-  put_text(w, h.setup.scenario);
-  w.u8(h.setup.players);
-  w.u64(h.setup.seed);
-  w.i32(h.setup.end_tick);
-  w.varuint(h.setup.packs.size());
-  for (const auto& p : h.setup.packs) put_text(w, p);
-  put_text(w, h.fingerprint.build);
-  w.u64(h.fingerprint.scenario);
-  w.u64(h.fingerprint.behavior);
-  w.u64(h.fingerprint.rules);
+  write_setup(w, h.setup);
+  write_fingerprint(w, h.fingerprint);
   w.varuint(h.seats.size());
   for (const auto s : h.seats) w.u8(s);
 }
 
 ReplayHeader get_header(BinaryReader& r) {
   ReplayHeader h;
-  h.setup.scenario = get_text(r, "scenario");
-  h.setup.players = r.u8();
-  if (r.ok() && h.setup.players > kMaxSeats) r.fail("players over " + std::to_string(kMaxSeats));
-  h.setup.seed = r.u64();
-  h.setup.end_tick = r.i32();
-  const std::uint32_t packs = r.count(kMaxSeats, "packs");
-  for (std::uint32_t i = 0; i < packs && r.ok(); ++i) h.setup.packs.push_back(get_text(r, "pack"));
-  h.fingerprint.build = get_text(r, "build");
-  h.fingerprint.scenario = r.u64();
-  h.fingerprint.behavior = r.u64();
-  h.fingerprint.rules = r.u64();
+  h.setup = read_setup(r);
+  h.fingerprint = read_fingerprint(r);
   const std::uint32_t n = r.count(kMaxSeats, "seats");
   for (std::uint32_t i = 0; i < n && r.ok(); ++i) {
     const std::uint8_t s = r.u8();

@@ -23,16 +23,6 @@ enum class Type : std::uint8_t {
   pong,
 };
 
-void put_text(BinaryWriter& w, const std::string& s) {
-  RHP_ASSERT(s.size() <= kMaxTextBytes, "wire: text over kMaxTextBytes");
-  w.varuint(s.size());
-  w.bytes({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
-}
-std::string get_text(BinaryReader& r, std::string_view field) {
-  const std::uint32_t n = r.count(kMaxTextBytes, field);
-  const auto b = r.bytes(n);
-  return {reinterpret_cast<const char*>(b.data()), b.size()};
-}
 void put_command(BinaryWriter& w, const CommandBytes& c) {
   w.u8(c.size);
   w.bytes(c.span());
@@ -43,20 +33,6 @@ CommandBytes get_command(BinaryReader& r) {
   CommandBytes c;
   if (b.size() == n) c = CommandBytes::of(b);
   return c;
-}
-void put_fingerprint(BinaryWriter& w, const Fingerprint& f) {
-  put_text(w, f.build);
-  w.u64(f.scenario);
-  w.u64(f.behavior);
-  w.u64(f.rules);
-}
-Fingerprint get_fingerprint(BinaryReader& r) {
-  Fingerprint f;
-  f.build = get_text(r, "build");
-  f.scenario = r.u64();
-  f.behavior = r.u64();
-  f.rules = r.u64();
-  return f;
 }
 void put_seat(BinaryWriter& w, std::uint8_t seat) {
   RHP_ASSERT(seat < kMaxSeats, "wire: seat out of range");
@@ -72,33 +48,27 @@ struct Encoder {
   BinaryWriter& w;
   void operator()(const Refuse& m) {
     w.u8(static_cast<std::uint8_t>(Type::refuse));
-    put_text(w, m.reason);
+    write_text(w, m.reason);
   }
   void operator()(const Hello& m) {
     w.u8(static_cast<std::uint8_t>(Type::hello));
-    put_text(w, m.build);
+    write_text(w, m.build);
     RHP_ASSERT(m.seats.size() <= kMaxSeats, "wire: hello asks for too many seats");
     w.varuint(m.seats.size());
     for (const std::int8_t s : m.seats) w.i8(s);
-    put_text(w, m.name);
+    write_text(w, m.name);
   }
   void operator()(const Welcome& m) {
     w.u8(static_cast<std::uint8_t>(Type::welcome));
     RHP_ASSERT(m.seats.size() <= kMaxSeats, "wire: welcome grants too many seats");
     w.varuint(m.seats.size());
     for (const std::uint8_t s : m.seats) put_seat(w, s);
-    put_text(w, m.setup.scenario);
-    w.u8(m.setup.players);
-    w.u64(m.setup.seed);
-    w.i32(m.setup.end_tick);
-    RHP_ASSERT(m.setup.packs.size() <= kMaxSeats, "wire: welcome names too many packs");
-    w.varuint(m.setup.packs.size());
-    for (const auto& pack : m.setup.packs) put_text(w, pack);
-    put_fingerprint(w, m.host);
+    write_setup(w, m.setup);
+    write_fingerprint(w, m.host);
   }
   void operator()(const Ready& m) {
     w.u8(static_cast<std::uint8_t>(Type::ready));
-    put_fingerprint(w, m.site);
+    write_fingerprint(w, m.site);
   }
   void operator()(const Input& m) {
     w.u8(static_cast<std::uint8_t>(Type::input));
@@ -113,8 +83,9 @@ struct Encoder {
   }
   void operator()(const TurnBundle& m) {
     w.u8(static_cast<std::uint8_t>(Type::turn_bundle));
-    RHP_ASSERT(m.first_tick >= 1 && m.last_tick >= m.first_tick && m.last_tick - m.first_tick < kMaxBundleTicks,
-               "wire: bundle tick range");
+    RHP_ASSERT(
+        m.first_tick >= 1 && m.last_tick >= m.first_tick && m.last_tick - m.first_tick < kMaxBundleTicks,
+        "wire: bundle tick range");
     RHP_ASSERT(m.commands.size() <= kMaxBundleEntries, "wire: bundle over kMaxBundleEntries");
     w.i32(m.first_tick);
     w.varuint(static_cast<std::uint32_t>(m.last_tick - m.first_tick));
@@ -165,37 +136,31 @@ Expected<Message> decode_body(Type type, BinaryReader& r) {
   switch (type) {
     case Type::refuse: {
       Refuse m;
-      m.reason = get_text(r, "reason");
+      m.reason = read_text(r, "reason");
       return Message{std::move(m)};
     }
     case Type::hello: {
       Hello m;
-      m.build = get_text(r, "build");
+      m.build = read_text(r, "build");
       const std::uint32_t n = r.count(kMaxSeats, "seats");
       for (std::uint32_t i = 0; i < n && r.ok(); ++i) {
         const std::int8_t s = r.i8();
         if (s < -1 || s >= static_cast<int>(kMaxSeats)) r.fail("asked for seat " + std::to_string(s));
         m.seats.push_back(s);
       }
-      m.name = get_text(r, "name");
+      m.name = read_text(r, "name");
       return Message{std::move(m)};
     }
     case Type::welcome: {
       Welcome m;
       const std::uint32_t n = r.count(kMaxSeats, "seats");
       for (std::uint32_t i = 0; i < n && r.ok(); ++i) m.seats.push_back(get_seat(r));
-      m.setup.scenario = get_text(r, "scenario");
-      m.setup.players = r.u8();
-      if (m.setup.players > kMaxSeats) r.fail("players over " + std::to_string(kMaxSeats));
-      m.setup.seed = r.u64();
-      m.setup.end_tick = r.i32();
-      const std::uint32_t packs = r.count(kMaxSeats, "packs");
-      for (std::uint32_t i = 0; i < packs && r.ok(); ++i) m.setup.packs.push_back(get_text(r, "pack"));
-      m.host = get_fingerprint(r);
+      m.setup = read_setup(r);
+      m.host = read_fingerprint(r);
       return Message{std::move(m)};
     }
     case Type::ready:
-      return Message{Ready{get_fingerprint(r)}};
+      return Message{Ready{read_fingerprint(r)}};
     case Type::input: {
       Input m;
       m.sequence = r.u32();
@@ -286,6 +251,56 @@ std::string hex(std::uint64_t v) {
 
 }  // namespace
 
+void write_text(BinaryWriter& w, const std::string& s) {
+  RHP_ASSERT(s.size() <= kMaxTextBytes, "wire: text over kMaxTextBytes");
+  w.varuint(s.size());
+  w.bytes({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
+}
+
+std::string read_text(BinaryReader& r, std::string_view field) {
+  const std::uint32_t n = r.count(kMaxTextBytes, field);
+  const auto b = r.bytes(n);
+  return {reinterpret_cast<const char*>(b.data()), b.size()};
+}
+
+void write_setup(BinaryWriter& w, const GameSetup& s) {
+  RHP_ASSERT(s.players <= kMaxSeats && s.packs.size() <= kMaxSeats, "wire: setup over kMaxSeats");
+  write_text(w, s.scenario);
+  w.u8(s.players);
+  w.u64(s.seed);
+  w.i32(s.end_tick);
+  w.varuint(s.packs.size());
+  for (const auto& pack : s.packs) write_text(w, pack);
+}
+
+GameSetup read_setup(BinaryReader& r) {
+  GameSetup s;
+  s.scenario = read_text(r, "scenario");
+  s.players = r.u8();
+  if (r.ok() && s.players > kMaxSeats) r.fail("players over " + std::to_string(kMaxSeats));
+  s.seed = r.u64();
+  s.end_tick = r.i32();
+  const std::uint32_t packs = r.count(kMaxSeats, "packs");
+  for (std::uint32_t i = 0; i < packs && r.ok(); ++i) s.packs.push_back(read_text(r, "pack"));
+  return s;
+}
+
+void write_fingerprint(BinaryWriter& w, const Fingerprint& f) {
+  write_text(w, f.build);
+  w.u64(f.scenario);
+  w.u64(f.behavior);
+  w.u64(f.rules);
+}
+
+Fingerprint read_fingerprint(BinaryReader& r) {
+  Fingerprint f;
+  f.build = read_text(r, "build");
+  f.scenario = r.u64();
+  f.behavior = r.u64();
+  f.rules = r.u64();
+  return f;
+}
+
 CommandBytes CommandBytes::of(std::span<const std::uint8_t> bytes) {
   RHP_ASSERT(bytes.size() <= kMaxCommandBytes, "CommandBytes: over kMaxCommandBytes");
   CommandBytes c;
@@ -328,8 +343,9 @@ Expected<Message> decode(std::span<const std::uint8_t> bytes) {
 }
 
 const char* message_name(const Message& m) {
-  static constexpr const char* kNames[] = {"hello", "welcome", "ready", "refuse", "input", "turn bundle",
-                                           "checksum report", "snapshot", "end", "ping", "pong"};
+  static constexpr const char* kNames[] = {"hello",       "welcome",         "ready",    "refuse", "input",
+                                           "turn bundle", "checksum report", "snapshot", "end",    "ping",
+                                           "pong"};
   return kNames[m.index()];
 }
 

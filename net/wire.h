@@ -23,10 +23,10 @@ inline constexpr std::size_t kMaxSeats = 64;
 inline constexpr std::size_t kMaxCommandBytes = 32;
 // Per seat per tick (the sim's own cap); the host moves extras to later ticks.
 inline constexpr std::size_t kMaxCommandsPerSeatPerTick = 4;
-inline constexpr std::size_t kMaxInputCommands = 32;     // in one Input message
-inline constexpr std::int32_t kMaxBundleTicks = 600;     // ticks one bundle may cover (20 s)
-inline constexpr std::size_t kMaxBundleEntries = 2048;   // commands in one bundle
-inline constexpr std::size_t kMaxTextBytes = 512;        // names, build ids, refusal reasons
+inline constexpr std::size_t kMaxInputCommands = 32;                 // in one Input message
+inline constexpr std::int32_t kMaxBundleTicks = 600;                 // ticks one bundle may cover (20 s)
+inline constexpr std::size_t kMaxBundleEntries = 2048;               // commands in one bundle
+inline constexpr std::size_t kMaxTextBytes = 512;                    // names, build ids, refusal reasons
 inline constexpr std::size_t kMaxStateBytes = std::size_t{1} << 19;  // a snapshot's sim state
 
 // One command's bytes, inline so queues of them do not allocate per command.
@@ -54,15 +54,15 @@ struct GameSetup {
   std::string scenario;  // "pointing", "lesson:introductions", ...
   std::uint8_t players = 0;
   std::uint64_t seed = 0;
-  std::int32_t end_tick = 0;  // the host stops the game here at the latest
+  std::int32_t end_tick = 0;       // the host stops the game here at the latest
   std::vector<std::string> packs;  // avatar packs the participants declare, cycled
   friend bool operator==(const GameSetup&, const GameSetup&) = default;
 };
 struct Fingerprint {
-  std::string build;              // engine build id
-  std::uint64_t scenario = 0;     // hash of the scenario script text
-  std::uint64_t behavior = 0;     // hash of the behavior model file
-  std::uint64_t rules = 0;        // hash of the transfer rules file
+  std::string build;           // engine build id
+  std::uint64_t scenario = 0;  // hash of the scenario script text
+  std::uint64_t behavior = 0;  // hash of the behavior model file
+  std::uint64_t rules = 0;     // hash of the transfer rules file
   friend bool operator==(const Fingerprint&, const Fingerprint&) = default;
 };
 // "" when they match, else what differs ("scenario script: host 1a2b…, here 3c4d…").
@@ -102,7 +102,7 @@ struct Input {
 struct TurnBundle {
   std::int32_t first_tick = 0;
   std::int32_t last_tick = 0;
-  std::uint8_t input_delay = 0;  // ticks, for the sites' statistics
+  std::uint8_t input_delay = 0;       // ticks, for the sites' statistics
   std::vector<TurnCommand> commands;  // ordered by tick
 };
 // Site → host: the sim checksum after `tick`.
@@ -135,8 +135,8 @@ struct Pong {
   std::int64_t host_time_us = 0;  // since the game started (negative before)
 };
 
-using Message = std::variant<Hello, Welcome, Ready, Refuse, Input, TurnBundle, ChecksumReport, Snapshot, End,
-                             Ping, Pong>;
+using Message =
+    std::variant<Hello, Welcome, Ready, Refuse, Input, TurnBundle, ChecksumReport, Snapshot, End, Ping, Pong>;
 
 // Appends the encoding of `m` to `out`. Structs over their capacities are a
 // programmer error (asserted): the host and site build them within bounds.
@@ -148,5 +148,14 @@ void encode(const Message& m, std::vector<std::uint8_t>& out);
 Expected<Message> decode(std::span<const std::uint8_t> bytes);
 
 const char* message_name(const Message& m);
+
+// Fields other net formats (the replay log) store exactly as the wire does;
+// reads check the same capacities and fail `r` the same way.
+void write_text(BinaryWriter& w, const std::string& s);
+std::string read_text(BinaryReader& r, std::string_view field);
+void write_setup(BinaryWriter& w, const GameSetup& s);
+GameSetup read_setup(BinaryReader& r);
+void write_fingerprint(BinaryWriter& w, const Fingerprint& f);
+Fingerprint read_fingerprint(BinaryReader& r);
 
 }  // namespace rhp::net

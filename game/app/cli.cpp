@@ -176,7 +176,8 @@ void add_game_options(CLI::App* c, PlayOptions* o) {
   c->add_option("--players", o->players, "seats in the game; it starts when all are taken")
       ->check(CLI::Range(1, 64));
   c->add_option("--seed", o->seed, "seed of the room (same seed, same game)");
-  c->add_option("--max-seconds", o->max_seconds, "stop the game after this long")->check(CLI::Range(1, 36000));
+  c->add_option("--max-seconds", o->max_seconds, "stop the game after this long")
+      ->check(CLI::Range(1, 36000));
   c->add_option("--avatars", o->packs, "packs the participants declare, cycled")->delimiter(',');
 }
 
@@ -190,14 +191,16 @@ void add_site_options(CLI::App* c, NetOptions* o) {
   c->add_option("--name", o->name, "how this site is named in the host's log");
   c->add_flag("--checksums", o->play.checksums, "print the sim checksum every second");
   c->add_option("--record", o->play.record, "write the game's replay file here (rhp replay FILE)");
-  c->add_option("--inject-desync-at", o->inject_desync_at, "test hook: this site's sim diverges at this tick");
+  c->add_option("--inject-desync-at", o->inject_desync_at,
+                "test hook: this site's sim diverges at this tick");
   c->add_flag("--headless", o->play.headless, "no window even with a display: print the transcript");
   c->add_option("--show-as", o->play.show_as, "with a window: show everyone as this pack at this site");
   c->add_option("--screenshot", o->play.screenshot, "with a window: write the last frame to this PNG");
 }
 
 void add_net_common(CLI::App* c, NetOptions* o) {
-  c->add_option("--room", o->room, "the room code: every site types the same; nobody else gets in")->required();
+  c->add_option("--room", o->room, "the room code: every site types the same; nobody else gets in")
+      ->required();
   c->add_flag("--stats", o->stats, "network statistics on stderr (RTT, delay, bandwidth, drops)");
   c->add_option("--desync-dir", o->dump_dir, "where diverged states are written for diffing");
 }

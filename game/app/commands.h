@@ -102,17 +102,17 @@ int run_play(const PlayOptions& o);
 
 // `rhp server`, `rhp host`, `rhp join`: a game across sites (net_command.cpp).
 struct NetOptions {
-  PlayOptions play;            // the game (server, host) and this site's bots
-  std::uint16_t port = 7777;   // server, host: where to listen
-  std::string address;         // join: HOST:PORT
-  std::string room;            // the room code every site types
-  std::vector<int> seats;      // join, host: the seats asked for (empty: any one)
-  bool bot = false;            // a bot plays this site's seats
-  bool stats = false;          // network statistics on stderr, once a second and at the end
+  PlayOptions play;                     // the game (server, host) and this site's bots
+  std::uint16_t port = 7777;            // server, host: where to listen
+  std::string address;                  // join: HOST:PORT
+  std::string room;                     // the room code every site types
+  std::vector<int> seats;               // join, host: the seats asked for (empty: any one)
+  bool bot = false;                     // a bot plays this site's seats
+  bool stats = false;                   // network statistics on stderr, once a second and at the end
   std::string dump_dir = "rhp-desync";  // desync state dumps
-  std::string name;            // how this site is named in the host's log
-  int retry_seconds = 30;      // join: keep asking for a taken seat this long (a restart)
-  int inject_desync_at = -1;   // test hook: diverge this site's sim at this tick
+  std::string name;                     // how this site is named in the host's log
+  int retry_seconds = 30;               // join: keep asking for a taken seat this long (a restart)
+  int inject_desync_at = -1;            // test hook: diverge this site's sim at this tick
 };
 int run_server(const NetOptions& o);
 int run_host(const NetOptions& o);

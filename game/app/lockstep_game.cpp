@@ -110,7 +110,8 @@ net::OpenGame SiteGame::opener() {
       if (site_ == nullptr) return;
       scratch_.clear();
       world_->session().bot_commands(scratch_);
-      for (const auto& c : scratch_) site_->submit(static_cast<std::uint8_t>(c.who), encode_command(c.symbol).span());
+      for (const auto& c : scratch_)
+        site_->submit(static_cast<std::uint8_t>(c.who), encode_command(c.symbol).span());
     };
     if (config_.transcript != nullptr) {
       // The same first line at every site of the game, so transcripts compare whole.
@@ -136,7 +137,8 @@ void print_end(const game::sim::Sim& sim, std::FILE* out) {
     std::fprintf(out, "result: not finished after %d s\n", sim.tick() / game::sim::kTicksPerSecond);
   else
     std::fprintf(out, "result: %s\n", sim.result().c_str());
-  std::fprintf(out, "ticks: %d, checksum: %016llx\n", sim.tick(), static_cast<unsigned long long>(sim.checksum()));
+  std::fprintf(out, "ticks: %d, checksum: %016llx\n", sim.tick(),
+               static_cast<unsigned long long>(sim.checksum()));
 }
 }  // namespace
 
@@ -161,7 +163,8 @@ int replay_headless(const net::Replay& replay, const SiteModels& models, bool ch
     return 1;
   }
   SimWorld world(std::move(session).value());
-  const std::string diff = net::fingerprint_difference(replay.header.fingerprint, world.session().fingerprint());
+  const std::string diff =
+      net::fingerprint_difference(replay.header.fingerprint, world.session().fingerprint());
   if (!diff.empty()) std::fprintf(stderr, "rhp replay: recorded with another game: %s\n", diff.c_str());
   std::printf("game: %s, %d participants, seed %llu\n", world.session().sim().scenario_info().name.c_str(),
               o.players, static_cast<unsigned long long>(o.seed));
@@ -177,12 +180,14 @@ int replay_headless(const net::Replay& replay, const SiteModels& models, bool ch
         return 1;
       }
     }
-    const std::int32_t until = i + 1 < replay.segments.size() ? replay.segments[i + 1].start_tick : replay.last_tick;
+    const std::int32_t until =
+        i + 1 < replay.segments.size() ? replay.segments[i + 1].start_tick : replay.last_tick;
     std::size_t next = 0;
     while (world.tick() < until) {
       const std::int32_t t = world.tick() + 1;
       tick_commands.clear();
-      while (next < seg.commands.size() && seg.commands[next].tick == t) tick_commands.push_back(seg.commands[next++]);
+      while (next < seg.commands.size() && seg.commands[next].tick == t)
+        tick_commands.push_back(seg.commands[next++]);
       world.advance(t, tick_commands);
     }
   }
@@ -193,7 +198,8 @@ int replay_headless(const net::Replay& replay, const SiteModels& models, bool ch
                  static_cast<unsigned long long>(*replay.final_checksum));
     return 1;
   }
-  if (!replay.complete) std::fprintf(stderr, "rhp replay: the recording stops at tick %d (cut short)\n", replay.last_tick);
+  if (!replay.complete)
+    std::fprintf(stderr, "rhp replay: the recording stops at tick %d (cut short)\n", replay.last_tick);
   return 0;
 }
 
@@ -228,14 +234,15 @@ std::string stats_line(const net::SiteStats& s, double seconds) {
 std::string stats_line(const net::HostStats& s, double seconds) {
   const double t = seconds > 0.0 ? seconds : 1.0;
   char line[400];
-  std::snprintf(line, sizeof line,
-                "net host: %d sites, %d seats, tick %d (closed %d), input delay %d, out %.0f B/s, in %.0f B/s, "
-                "dropped %" PRIu64 " (malformed %" PRIu64 ", foreign seat %" PRIu64 ", out of order %" PRIu64
-                "), refused %" PRIu64 ", desyncs %" PRIu64 ", recovered %" PRIu64 ", peak memory %ld MiB",
-                s.sites, s.seats_taken, s.now_tick, s.closed_tick, s.input_delay,
-                static_cast<double>(s.bytes_sent) / t, static_cast<double>(s.bytes_received) / t,
-                s.malformed + s.foreign_seat + s.out_of_order + s.unexpected, s.malformed, s.foreign_seat,
-                s.out_of_order, s.refused, s.desyncs, s.resyncs_confirmed, peak_memory_mib());
+  std::snprintf(
+      line, sizeof line,
+      "net host: %d sites, %d seats, tick %d (closed %d), input delay %d, out %.0f B/s, in %.0f B/s, "
+      "dropped %" PRIu64 " (malformed %" PRIu64 ", foreign seat %" PRIu64 ", out of order %" PRIu64
+      "), refused %" PRIu64 ", desyncs %" PRIu64 ", recovered %" PRIu64 ", peak memory %ld MiB",
+      s.sites, s.seats_taken, s.now_tick, s.closed_tick, s.input_delay, static_cast<double>(s.bytes_sent) / t,
+      static_cast<double>(s.bytes_received) / t, s.malformed + s.foreign_seat + s.out_of_order + s.unexpected,
+      s.malformed, s.foreign_seat, s.out_of_order, s.refused, s.desyncs, s.resyncs_confirmed,
+      peak_memory_mib());
   return line;
 }
 

@@ -79,11 +79,11 @@ class SimWorld final : public net::World {
 class SiteGame {
  public:
   struct Config {
-    PlayOptions options;           // bot behaviour (the game itself comes from the host)
+    PlayOptions options;             // bot behaviour (the game itself comes from the host)
     bool bots_play_my_seats = true;  // false: the site's person plays its first seat (a window)
     int person_seat = -1;            // with bots: except this seat, which a person plays
     std::FILE* transcript = stdout;
-    std::string header;            // printed before the transcript ("rhp join: ...")
+    std::string header;  // printed before the transcript ("rhp join: ...")
     std::int32_t inject_desync_at = -1;
   };
   SiteGame(Config config, SiteModels models) : config_(std::move(config)), models_(std::move(models)) {}

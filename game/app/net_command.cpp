@@ -4,8 +4,8 @@
 // every other site (network statistics go to stderr). `rhp host` is a server
 // and a site in one process, the site connecting to it over loopback UDP.
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "game/app/commands.h"
@@ -18,9 +18,10 @@ namespace rhp::app {
 namespace {
 
 std::string transport_line(const net::TransportCounters& c) {
-  return "transport: " + std::to_string(c.datagrams_dropped) + " datagrams dropped before ENet or at the seal, " +
-         std::to_string(c.handshakes_refused) + " handshakes refused, wire out " +
-         std::to_string(c.wire_bytes_sent) + " B, in " + std::to_string(c.wire_bytes_received) + " B";
+  return "transport: " + std::to_string(c.datagrams_dropped) +
+         " datagrams dropped before ENet or at the seal, " + std::to_string(c.handshakes_refused) +
+         " handshakes refused, wire out " + std::to_string(c.wire_bytes_sent) + " B, in " +
+         std::to_string(c.wire_bytes_received) + " B";
 }
 
 double seconds_since(std::int64_t start_us) {
@@ -134,8 +135,9 @@ class NetWindowGame final : public WindowGame {
     const net::SiteStats st = site_.site->stats();
     const double t = std::max(seconds_since(start_us_), 1.0);
     char line[200];
-    std::snprintf(line, sizeof line, "rtt %d ms, delay %d ticks, behind %d, up %.0f B/s, down %.0f B/s, dropped %llu",
-                  st.rtt_ms, st.input_delay, st.ticks_behind, static_cast<double>(st.bytes_sent) / t,
+    std::snprintf(line, sizeof line,
+                  "rtt %d ms, delay %d ticks, behind %d, up %.0f B/s, down %.0f B/s, dropped %llu", st.rtt_ms,
+                  st.input_delay, st.ticks_behind, static_cast<double>(st.bytes_sent) / t,
                   static_cast<double>(st.bytes_received) / t,
                   static_cast<unsigned long long>(st.malformed + st.unexpected));
     return line;
@@ -172,8 +174,9 @@ class ReplayWindowGame final : public WindowGame {
       if (auto st = world_->load(seg.state); !st.ok()) failure_ = st.error().message;
       return;
     }
-    const std::int32_t until =
-        segment_ + 1 < replay_.segments.size() ? replay_.segments[segment_ + 1].start_tick : replay_.last_tick;
+    const std::int32_t until = segment_ + 1 < replay_.segments.size()
+                                   ? replay_.segments[segment_ + 1].start_tick
+                                   : replay_.last_tick;
     if (world_->tick() >= until) {
       ++segment_;
       next_ = 0;
@@ -182,7 +185,8 @@ class ReplayWindowGame final : public WindowGame {
     }
     const std::int32_t t = world_->tick() + 1;
     tick_.clear();
-    while (next_ < seg.commands.size() && seg.commands[next_].tick == t) tick_.push_back(seg.commands[next_++]);
+    while (next_ < seg.commands.size() && seg.commands[next_].tick == t)
+      tick_.push_back(seg.commands[next_++]);
     world_->advance(t, tick_);
   }
 
@@ -200,22 +204,33 @@ class ReplayWindowGame final : public WindowGame {
 
 }  // namespace
 
-int run_server(const NetOptions& o) {
+// The site's models, the room key and the host side of a game, or the error printed.
+struct Hosting {
+  SiteModels models;
+  net::RoomKey key;
+  HostSide host;
+};
+Expected<Hosting> open_hosting(const NetOptions& o, const char* command, std::FILE* banner) {
   auto models = load_site_models();
+  if (!models.ok()) return models.error();
   auto key = room_key(o);
-  if (!models.ok() || !key.ok()) {
-    std::fprintf(stderr, "rhp server: %s\n", (!models.ok() ? models.error() : key.error()).message.c_str());
-    return 1;
-  }
+  if (!key.ok()) return key.error();
   auto side = HostSide::open(o, models.value(), key.value());
-  if (!side.ok()) {
-    std::fprintf(stderr, "rhp server: %s\n", side.error().message.c_str());
+  if (!side.ok()) return side.error();
+  HostSide& h = side.value();
+  std::fprintf(banner, "%s: %s, %d seats, UDP port %u; the game starts when every seat is taken\n", command,
+               h.world->session().sim().scenario_info().name.c_str(), o.play.players, h.transport->port());
+  std::fflush(banner);
+  return Hosting{std::move(models).value(), key.value(), std::move(side).value()};
+}
+
+int run_server(const NetOptions& o) {
+  auto hosting = open_hosting(o, "rhp server", stdout);
+  if (!hosting.ok()) {
+    std::fprintf(stderr, "rhp server: %s\n", hosting.error().message.c_str());
     return 1;
   }
-  HostSide& h = side.value();
-  std::printf("rhp server: %s, %d seats, UDP port %u; the game starts when every seat is taken\n",
-              h.world->session().sim().scenario_info().name.c_str(), o.play.players, h.transport->port());
-  std::fflush(stdout);
+  HostSide& h = hosting.value().host;
   const std::int64_t start = net::steady_clock_us();
   std::int64_t next_stats = start + 1'000'000;
   while (h.running()) {
@@ -297,23 +312,17 @@ int run_join(const NetOptions& o) {
 }
 
 int run_host(const NetOptions& o) {
-  auto models = load_site_models();
-  auto key = room_key(o);
-  if (!models.ok() || !key.ok()) {
-    std::fprintf(stderr, "rhp host: %s\n", (!models.ok() ? models.error() : key.error()).message.c_str());
+  auto hosting = open_hosting(o, "rhp host", stderr);
+  if (!hosting.ok()) {
+    std::fprintf(stderr, "rhp host: %s\n", hosting.error().message.c_str());
     return 1;
   }
-  auto host_side = HostSide::open(o, models.value(), key.value());
-  if (!host_side.ok()) {
-    std::fprintf(stderr, "rhp host: %s\n", host_side.error().message.c_str());
-    return 1;
-  }
-  HostSide& h = host_side.value();
-  std::fprintf(stderr, "rhp host: %s, %d seats, UDP port %u; the game starts when every seat is taken\n",
-               h.world->session().sim().scenario_info().name.c_str(), o.play.players, h.transport->port());
+  HostSide& h = hosting.value().host;
+  const SiteModels& models = hosting.value().models;
+  const net::RoomKey& key = hosting.value().key;
   NetOptions local = o;
   if (local.seats.empty()) local.seats = {0};
-  auto site_side = SiteSide::open(local, models.value(), key.value(), "127.0.0.1", h.transport->port());
+  auto site_side = SiteSide::open(local, models, key, "127.0.0.1", h.transport->port());
   if (!site_side.ok()) {
     std::fprintf(stderr, "rhp host: %s\n", site_side.error().message.c_str());
     return 1;
@@ -327,7 +336,7 @@ int run_host(const NetOptions& o) {
     ws.command = "rhp host";
     ws.show_as = o.play.show_as;
     ws.screenshot = o.play.screenshot;
-    run_window(game, ws, models.value());
+    run_window(game, ws, models);
   }
   while (h.running() && !s.over()) {
     h.transport->service(1);
@@ -360,7 +369,8 @@ int run_replay(const ReplayOptions& o) {
   auto replay = net::read_replay(o.path);
   auto models = load_site_models();
   if (!replay.ok() || !models.ok()) {
-    std::fprintf(stderr, "rhp replay: %s\n", (!replay.ok() ? replay.error() : models.error()).message.c_str());
+    std::fprintf(stderr, "rhp replay: %s\n",
+                 (!replay.ok() ? replay.error() : models.error()).message.c_str());
     return 1;
   }
   if (o.headless || !have_display()) return replay_headless(replay.value(), models.value(), o.checksums);

@@ -6,9 +6,9 @@
 #include <cstdlib>
 
 #include "game/app/commands.h"
+#include "game/app/lockstep_game.h"
 #include "game/app/play_session.h"
 #include "game/app/site_assets.h"
-#include "game/app/lockstep_game.h"
 #include "net/loopback.h"
 #include "rhp/core/log.h"
 
@@ -36,7 +36,8 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
   SiteGame::Config gc;
   gc.options = o;
   char header[256];
-  std::snprintf(header, sizeof header, "rhp play: %s, %d participants (all bots), seed %llu, bot errors %d/1000",
+  std::snprintf(header, sizeof header,
+                "rhp play: %s, %d participants (all bots), seed %llu, bot errors %d/1000",
                 hw.value()->session().sim().scenario_info().name.c_str(), o.players,
                 static_cast<unsigned long long>(o.seed), o.bot_error_per_mille);
   gc.header = header;
@@ -47,7 +48,8 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
   for (int i = 0; i < o.players; ++i) sc.seats.push_back(static_cast<std::int8_t>(i));
   net::LockstepSite site(sc, *site_end, game.opener(), clock);
   game.attach(site);
-  while (site.phase() != net::LockstepSite::Phase::finished && site.phase() != net::LockstepSite::Phase::refused &&
+  while (site.phase() != net::LockstepSite::Phase::finished &&
+         site.phase() != net::LockstepSite::Phase::refused &&
          site.phase() != net::LockstepSite::Phase::lost) {
     now_us += net::kTickUs;
     host.update();
@@ -58,7 +60,8 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
     return 1;
   }
   game.print_result(stdout);
-  const bool script_failed = game.world()->session().sim().result().rfind("stopped by a script error", 0) == 0;
+  const bool script_failed =
+      game.world()->session().sim().result().rfind("stopped by a script error", 0) == 0;
   return script_failed ? 1 : 0;
 }
 
@@ -68,7 +71,10 @@ namespace {
 class LocalWindowGame final : public WindowGame {
  public:
   LocalWindowGame(const PlayOptions& o, const SiteModels& models, std::unique_ptr<SimWorld> host_world)
-      : host_world_(std::move(host_world)), network_(), host_end_(network_.listen()), site_end_(network_.connect()) {
+      : host_world_(std::move(host_world)),
+        network_(),
+        host_end_(network_.listen()),
+        site_end_(network_.connect()) {
     net::HostConfig hc;
     hc.setup = game_setup(o);
     hc.fingerprint = host_world_->session().fingerprint();

@@ -101,7 +101,8 @@ Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o,
 }
 
 Expected<std::unique_ptr<PlaySession>> PlaySession::create(const PlayOptions& o, const SiteModels& models,
-                                                           int local_seat, const std::vector<int>& bot_seats) {
+                                                           int local_seat,
+                                                           const std::vector<int>& bot_seats) {
   auto source = load_scenario_source(o.scenario);
   if (!source.ok()) return source.error();
   const bool lesson = o.scenario.rfind("lesson:", 0) == 0;

@@ -77,7 +77,8 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     std::fprintf(stderr, "%s: %s\n", cmd, library.error().message.c_str());
     return 1;
   }
-  for (const auto& refused : library.value().refused()) std::fprintf(stderr, "%s: pack refused: %s\n", cmd, refused.c_str());
+  for (const auto& refused : library.value().refused())
+    std::fprintf(stderr, "%s: pack refused: %s\n", cmd, refused.c_str());
   const std::size_t n = sim.participants().size();
 
   auto renderer = game::render::Renderer::create();
@@ -173,8 +174,8 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     const auto now = clock::now();
     if (game.over() && over_at == clock::time_point::max()) over_at = now;
     // Five seconds after the end the window closes itself.
-    const bool last_frame = now - over_at > std::chrono::seconds(5) ||
-                            (game.over() && !game.failure().empty());
+    const bool last_frame =
+        now - over_at > std::chrono::seconds(5) || (game.over() && !game.failure().empty());
 
     const double since = std::chrono::duration<double>(now - last_tick_at).count();
     scene.value()->set_screen_text(sim.screen_text());

@@ -130,7 +130,8 @@ TEST(EnetTransport, GarbageAndFakeConnectsNeverReachENet) {
       sendto(fd, knock.data(), knock.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
     close(fd);
   }
-  pump(*host.value(), nullptr, [] { return false; }, 300);
+  pump(
+      *host.value(), nullptr, [] { return false; }, 300);
   const TransportCounters c = host.value()->counters();
   EXPECT_EQ(c.datagrams_dropped, 50u);
   EXPECT_GE(c.handshakes_refused, 90u);  // all but a burst of the flood

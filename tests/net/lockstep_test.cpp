@@ -73,7 +73,10 @@ struct Room {
     SiteSlot* slot = s.get();
     s->site = std::make_unique<LockstepSite>(
         sc, *s->transport,
-        [slot, fp](const Welcome&) -> Expected<OpenedGame> { return OpenedGame{&slot->world, fp}; }, clock());
+        [slot, fp](const Welcome&) -> Expected<OpenedGame> {
+          return OpenedGame{&slot->world, fp};
+        },
+        clock());
     return *s->site;
   }
   void step(int n = 1) {
@@ -106,7 +109,8 @@ TEST(Lockstep, EverySiteRunsTheSameCommandsOnTheSameTicks) {
   room.step(5);
   ASSERT_TRUE(room.host->started());
   for (int t = 0; t < 200; ++t) {
-    if (t % 7 == 0) room.sites[static_cast<std::size_t>(t % 3)]->site->submit(static_cast<std::uint8_t>(t % 3), kWave);
+    if (t % 7 == 0)
+      room.sites[static_cast<std::size_t>(t % 3)]->site->submit(static_cast<std::uint8_t>(t % 3), kWave);
     room.step();
   }
   room.step(150);
@@ -205,11 +209,12 @@ TEST(Lockstep, AHostResumedLateStartsItsClockAtItsWorldsTick) {
   std::vector<TurnCommand> none;
   for (std::int32_t t = 1; t <= 3000; ++t) resumed.advance(t, none);
   Room room(1, 4000);
-  ASSERT_TRUE(room.host_world.load([&] {
-                std::vector<std::uint8_t> s;
-                EXPECT_TRUE(resumed.save(s).ok());
-                return s;
-              }())
+  ASSERT_TRUE(room.host_world
+                  .load([&] {
+                    std::vector<std::uint8_t> s;
+                    EXPECT_TRUE(resumed.save(s).ok());
+                    return s;
+                  }())
                   .ok());
   // A host made after the load sees tick 3000 as its start.
   HostConfig hc;
@@ -224,7 +229,10 @@ TEST(Lockstep, AHostResumedLateStartsItsClockAtItsWorldsTick) {
   sc.build = "test-build";
   sc.seats = {0};
   LockstepSite site(
-      sc, *site_end, [&](const Welcome&) -> Expected<OpenedGame> { return OpenedGame{&site_world, fingerprint()}; },
+      sc, *site_end,
+      [&](const Welcome&) -> Expected<OpenedGame> {
+        return OpenedGame{&site_world, fingerprint()};
+      },
       room.clock());
   for (int i = 0; i < 60; ++i) {
     room.now_us += kTickUs;

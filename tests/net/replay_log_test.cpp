@@ -19,7 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ReplayHeader header() { return {GameSetup{"pointing", 2, 42, 900, {"human", "fish"}}, Fingerprint{"build-7", 1, 2, 3}, {1}}; }
+ReplayHeader header() {
+  return {GameSetup{"pointing", 2, 42, 900, {"human", "fish"}}, Fingerprint{"build-7", 1, 2, 3}, {1}};
+}
 
 TurnCommand command(std::int32_t tick, std::uint8_t seat, std::uint8_t first) {
   const std::uint8_t b[] = {first, static_cast<std::uint8_t>(first + 1)};

@@ -31,8 +31,8 @@ for p in $pids; do wait "$p"; done
 grep -q "^ticks: 240," site0.out || { echo "the game did not reach its end"; tail -n 3 site0.out; exit 1; }
 cmp -s site0.out site1.out || { echo "the sites' transcripts differ"; exit 1; }
 dropped=$(sed -n 's/^transport: \([0-9]*\) datagrams dropped.*/\1/p' server.err)
-refused=$(sed -n 's/.*, \([0-9]*\) handshakes refused.*/\1/p' server.err)
 [ "$dropped" -ge 600 ] || { echo "only $dropped datagrams dropped"; exit 1; }
-[ "$refused" -ge 1 ] || { echo "the wrong code was not refused at the host"; exit 1; }
-grep -q "^net host: 0 sites" server.err || true
-echo "wrong code refused ($refused handshakes), $dropped intruder datagrams dropped, the game ended at tick 240"
+# The wrong code never got a seat: the host only ever welcomed the two real sites.
+seats=$(grep -c "takes seat" server.err)
+[ "$seats" -eq 2 ] || { echo "the host gave $seats seats"; grep "takes seat" server.err; exit 1; }
+echo "wrong code refused (no session, no seat), $dropped intruder datagrams dropped, the game ended at tick 240"
