@@ -114,6 +114,14 @@ add_test(NAME e2e.play_unknown_behavior COMMAND ${CMAKE_COMMAND} -E env RHP_SCRI
 set_tests_properties(e2e.play_unknown_behavior PROPERTIES
   PASS_REGULAR_EXPRESSION "pointing_game.lua: its behavior model: .*nosuch.json")
 
+# A local game's replay plays back to the same transcript (after its first line, which names the command).
+add_test(NAME e2e.play_record_replay
+         COMMAND sh -c "$<TARGET_FILE:rhp> play --headless --players 5 --seed 3 --checksums --record local.rhpreplay | tail -n +2 >play.out && $<TARGET_FILE:rhp> replay local.rhpreplay --headless --checksums | tail -n +2 >replay.out && cmp play.out replay.out && tail -n 1 replay.out"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(e2e.play_record_replay PROPERTIES PASS_REGULAR_EXPRESSION "^ticks: [0-9]+, checksum: [0-9a-f]+")
+add_test(NAME e2e.replay_bad_file COMMAND rhp replay ${PROJECT_SOURCE_DIR}/README.md --headless)
+set_tests_properties(e2e.replay_bad_file PROPERTIES PASS_REGULAR_EXPRESSION "README.md: not an RHP replay")
+
 # Games across sites: real processes, real ENet sockets on loopback, and the
 # rhp-netcond UDP conditioner between the sites and the server. Each test has
 # its own ports. The fuzz build skips them: it exists to fuzz the parsers, and

@@ -3,7 +3,8 @@
 # --bot` sites, and (with faults) the rhp-netcond UDP conditioner between them.
 # Passes when every site ends, every site's transcript (with the sim checksum
 # every second) is identical and ends on the server's checksum, the host saw
-# no desync, and no site's peak memory passes the bound.
+# no desync, no site's peak memory passes the bound, and site 0's replay file
+# plays back to the same transcript.
 #   net_game.sh RHP NETCOND DIR PORT FAULTS SITES MAX_RSS_MIB "SITE OPTIONS" [server options...]
 set -eu
 rhp=$1; netcond=$2; dir=$3; port=$4; faults=$5; sites=$6; max_rss=$7; site_options=$8
@@ -26,7 +27,9 @@ sleep 0.5
 i=0
 site_pids=""
 while [ $i -lt "$sites" ]; do
-  "$rhp" join "127.0.0.1:$target" --room test-room --seat $i --bot --checksums --stats $site_options >site$i.out 2>site$i.err &
+  record=""; [ $i = 0 ] && record="--record game.rhpreplay"
+  "$rhp" join "127.0.0.1:$target" --room test-room --seat $i --bot --checksums --stats $site_options $record \
+    >site$i.out 2>site$i.err &
   site_pids="$site_pids $!"
   i=$((i + 1))
 done
@@ -54,5 +57,8 @@ for f in site*.err; do
   rss=$(sed -n 's/.*peak memory \([0-9]*\) MiB.*/\1/p' "$f" | tail -n 1)
   [ -n "$rss" ] && [ "$rss" -le "$max_rss" ] || { echo "$f: peak memory '$rss' MiB over $max_rss"; exit 1; }
 done
+# Site 0's replay plays the same game again, bit for bit.
+"$rhp" replay game.rhpreplay --headless --checksums >replay.out 2>replay.err || { cat replay.err; exit 1; }
+cmp -s site0.out replay.out || { echo "the replay differs from the game:"; diff site0.out replay.out | head; exit 1; }
 echo "net game: $sites sites, faults $faults: identical transcripts ($(wc -l <site0.out) lines), checksum $server_sum"
 tail -n 1 site0.err
