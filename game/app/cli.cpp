@@ -106,7 +106,7 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
       ->check(CLI::Range(0, 2000));
   nb->add_option("--jitter-ms", n->jitter_ms, "jitter added each way")->check(CLI::Range(0, 1000));
   nb->add_option("--late-join-after-seconds", n->late_join_after_seconds,
-                 "estimate a late joiner's catch-up this far into a game")
+                 "measure a real late join this far into a game")
       ->check(CLI::Range(1, 36000));
   nb->add_option("--seed", n->seed, "seed of the room");
   nb->add_flag("--json", n->json, "one JSON line per measurement");

@@ -135,7 +135,7 @@ struct NetBenchOptions {
   int idle_seconds = -1;            // then measured with them silent (-1: as long as --seconds; 0: none)
   int rtt_ms = 0;                   // > 0: each site through a UdpConditioner, RTT/2 each way
   int jitter_ms = 0;                // added per direction, uniform in [0, J]
-  int late_join_after_seconds = 0;  // > 0: estimate a late joiner's catch-up this far into a game instead
+  int late_join_after_seconds = 0;  // > 0: measure a real late join this far into a game instead
   std::uint64_t seed = 1;
   bool json = false;
 };
