@@ -646,10 +646,11 @@ int run_game_bench(const NetBenchOptions& o, const SiteModels& models, const net
       return 0;
     }
     std::printf(
-        "late join (real): %s, %d participants, a LockstepHost resumed at tick %d, RTT %d ms %s, the "
-        "other %d sites joined in %.1f s\n",
+        "late join (real): %s, %d participants, a LockstepHost resumed at tick %d, RTT %d ms %s, all "
+        "%d sites joined in %.0f ms\n",
         o.scenario.c_str(), n, o.late_join_after_seconds * net::kTicksPerSecond, o.rtt_ms,
-        o.rtt_ms > 0 || o.jitter_ms > 0 ? "(a UdpConditioner per site)" : "(loopback)", n - 1, join_seconds);
+        o.rtt_ms > 0 || o.jitter_ms > 0 ? "(a UdpConditioner per site)" : "(loopback)", n,
+        join_seconds * 1000.0);
     std::printf("  seat 0's site leaves and a new one takes it, %zu times (each after 1 s of play):\n",
                 joins.size());
     for (const auto& r : joins) {
