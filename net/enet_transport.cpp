@@ -6,6 +6,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include "net/admission.h"
 #include "rhp/core/assert.h"
@@ -44,6 +45,15 @@ void cap_retransmission(ENetPeer* peer) {
 std::int64_t now_ms() { return steady_clock_us() / 1000; }
 
 Address address_of(const ENetAddress& a) { return Address{a.host, a.port}; }
+
+// Our PeerId rides in ENet's per-peer user pointer, offset by one so null means "none yet".
+void tag_peer(ENetPeer* peer, PeerId id) {
+  peer->data = reinterpret_cast<void*>(static_cast<std::uintptr_t>(id) + 1);
+}
+std::optional<PeerId> peer_id(const ENetPeer* peer) {
+  if (peer->data == nullptr) return std::nullopt;
+  return static_cast<PeerId>(reinterpret_cast<std::uintptr_t>(peer->data) - 1);
+}
 
 // ENet's intercept hook gets the ENetHost, not our transport: this registry
 // maps one to the other (ENetHost has no user pointer in 1.3).
@@ -247,7 +257,7 @@ struct EnetTransport::Impl {
         const PeerId id = is_host ? next_peer++ : 0;
         // Only the time without an acknowledgement decides the peer is gone (see cap_retransmission).
         enet_peer_timeout(e.peer, 1u << 30, kPeerTimeoutMs, kPeerTimeoutMs);
-        e.peer->data = reinterpret_cast<void*>(static_cast<std::uintptr_t>(id) + 1);
+        tag_peer(e.peer, id);
         peers.emplace(id, Peer{e.peer, SealedChannel(*keys), {}, a});
         TransportEvent ev;
         ev.kind = TransportEvent::Kind::connected;
@@ -256,8 +266,9 @@ struct EnetTransport::Impl {
         return;
       }
       case ENET_EVENT_TYPE_DISCONNECT: {
-        if (e.peer->data == nullptr) return;
-        const PeerId id = static_cast<PeerId>(reinterpret_cast<std::uintptr_t>(e.peer->data) - 1);
+        const std::optional<PeerId> tagged = peer_id(e.peer);
+        if (!tagged) return;
+        const PeerId id = *tagged;
         e.peer->data = nullptr;
         if (auto it = peers.find(id); it != peers.end()) {
           if (is_host) gate.forget(it->second.address);
@@ -271,16 +282,15 @@ struct EnetTransport::Impl {
         return;
       }
       case ENET_EVENT_TYPE_RECEIVE: {
-        Peer* p = e.peer->data == nullptr
-                      ? nullptr
-                      : find(static_cast<PeerId>(reinterpret_cast<std::uintptr_t>(e.peer->data) - 1));
+        const std::optional<PeerId> id = peer_id(e.peer);
+        Peer* p = id ? find(*id) : nullptr;
         if (p != nullptr && e.channelID < kChannelCount) {
           auto opened = p->channel.open({e.packet->data, e.packet->dataLength}, plain);
           if (opened.ok()) {
             p->stats.bytes_received += e.packet->dataLength;
             TransportEvent ev;
             ev.kind = TransportEvent::Kind::message;
-            ev.peer = static_cast<PeerId>(reinterpret_cast<std::uintptr_t>(e.peer->data) - 1);
+            ev.peer = *id;
             ev.channel = static_cast<Channel>(e.channelID);
             ev.bytes.assign(opened.value().begin(), opened.value().end());
             events.push_back(std::move(ev));

@@ -352,13 +352,12 @@ void LockstepHost::run_world() {
   while (world_.tick() < closed_tick_ && (end_tick_ < 0 || world_.tick() < end_tick_) && !world_.finished() &&
          world_.tick() < config_.setup.end_tick) {
     const std::int32_t next = world_.tick() + 1;
-    static const std::vector<TurnCommand> kNone;
     auto it = scheduled_.find(next);
-    const auto& cmds = it == scheduled_.end() ? kNone : it->second;
-    std::vector<TurnCommand> ordered(cmds.begin(), cmds.end());
-    std::stable_sort(ordered.begin(), ordered.end(),
+    tick_commands_.clear();
+    if (it != scheduled_.end()) tick_commands_ = it->second;
+    std::stable_sort(tick_commands_.begin(), tick_commands_.end(),
                      [](const TurnCommand& a, const TurnCommand& b) { return a.seat < b.seat; });
-    world_.advance(next, ordered);
+    world_.advance(next, tick_commands_);
     if (it != scheduled_.end()) scheduled_.erase(it);
     if (next % kChecksumInterval == 0) {
       std::vector<std::uint8_t> state;

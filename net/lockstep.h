@@ -147,6 +147,8 @@ class LockstepHost {
   std::map<std::int32_t, std::vector<std::uint8_t>> states_;
   HostStats counters_;
   std::vector<std::uint8_t> scratch_;
+  std::vector<TurnCommand>
+      tick_commands_;  // one tick's commands in seat order; kept so a tick does not allocate
 };
 
 struct SiteConfig {
