@@ -1,6 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(body)
 add_subdirectory(json)
+add_subdirectory(acquire)
 add_subdirectory(symbol)
 add_subdirectory(behavior)
 add_subdirectory(motion)
