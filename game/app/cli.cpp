@@ -24,6 +24,10 @@ struct AllOptions {
   NetOptions join;
   ReplayOptions replay;
   NetBenchOptions net_bench;
+  SymbolizeOptions symbolize;
+  CaptureBenchOptions capture_bench;
+  BandwidthBenchOptions bandwidth_bench;
+  CaptureSimOptions capture_sim;
 };
 
 void add_demo(CLI::App& app, int& code, AllOptions& all) {
@@ -111,6 +115,23 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
   nb->add_option("--seed", n->seed, "seed of the room");
   nb->add_flag("--json", n->json, "one JSON line per measurement");
   nb->callback([n, &code] { code = run_net_bench(*n); });
+
+  CaptureBenchOptions* cb = &all.capture_bench;
+  auto* cap = bench->add_subcommand(
+      "capture", "camera rig frames per second on one core (1 and 2 cameras) and joint error on the closed loop");
+  cap->add_option("--frames", cb->frames, "frames of the closed loop rendered and timed")->check(CLI::Range(10, 5000));
+  cap->add_option("--min-time", cb->min_time_s, "seconds per measurement");
+  cap->add_flag("--json", cb->json, "one JSON object");
+  cap->callback([cb, &code] { code = run_capture_bench(*cb); });
+
+  BandwidthBenchOptions* bw = &all.bandwidth_bench;
+  auto* band = bench->add_subcommand(
+      "bandwidth", "bytes per second of the symbol stream against raw motion capture for the same session");
+  band->add_option("file", bw->bvh, "a BVH session (default: the scripted performer)")->check(CLI::ExistingFile);
+  band->add_option("--situation", bw->situation, "the transfer rules' situation in force");
+  band->add_option("--capture-hz", bw->capture_hz, "the raw stream's rate (default: the source's)");
+  band->add_flag("--json", bw->json, "one JSON object");
+  band->callback([bw, &code] { code = run_bandwidth_bench(*bw); });
 }
 
 void add_pack(CLI::App& app, int& code, AllOptions& all) {
@@ -167,6 +188,9 @@ void add_play(CLI::App& app, int& code, AllOptions& all) {
   c->add_flag("--checksums", o->checksums, "print the sim checksum every second");
   c->add_option("--screenshot", o->screenshot, "with a window: write the last frame to this PNG");
   c->add_option("--record", o->record, "write the game's replay file here (rhp replay FILE)");
+  c->add_option("--input", o->inputs,
+                "your body as input, tried in order: camera:SRC[+SRC]@cameras.yaml, vmc:PORT, bvh:FILE");
+  c->add_option("--situation", o->situation, "the transfer rules' situation your body input is sent under");
   c->callback([o, &code] { code = run_play(*o); });
 }
 
@@ -196,6 +220,9 @@ void add_site_options(CLI::App* c, NetOptions* o) {
   c->add_flag("--headless", o->play.headless, "no window even with a display: print the transcript");
   c->add_option("--show-as", o->play.show_as, "with a window: show everyone as this pack at this site");
   c->add_option("--screenshot", o->play.screenshot, "with a window: write the last frame to this PNG");
+  c->add_option("--input", o->play.inputs,
+                "with a window: your body as input, tried in order: camera:SRC[+SRC]@cameras.yaml, vmc:PORT, bvh:FILE");
+  c->add_option("--situation", o->play.situation, "the transfer rules' situation your body input is sent under");
 }
 
 void add_net_common(CLI::App* c, NetOptions* o) {
@@ -240,6 +267,34 @@ void add_net(CLI::App& app, int& code, AllOptions& all) {
   replay->callback([r, &code] { code = run_replay(*r); });
 }
 
+void add_acquire(CLI::App& app, int& code, AllOptions& all) {
+  SymbolizeOptions* o = &all.symbolize;
+  auto* c = app.add_subcommand("symbolize",
+                               "recognise symbols from a BVH file, cameras, video files or a VMC stream");
+  c->add_option("file", o->bvh, "a BVH motion file")->check(CLI::ExistingFile);
+  c->add_option("--camera", o->cameras, "a camera (0, /dev/video0) or video file; once per calibrated camera");
+  c->add_option("--calibration", o->calibration, "the rig's cameras.yaml (rhp calibrate)");
+  c->add_option("--vmc", o->vmc_port, "receive the VMC protocol (OSC) on this UDP port")->check(CLI::Range(1, 65535));
+  c->add_option("--bind", o->bind, "the VMC listener's address");
+  c->add_flag("--scripted", o->scripted, "the closed loop's scripted performer (no cameras)");
+  c->add_option("--participants", o->participants, "the room: others on a row in front")->check(CLI::Range(2, 9));
+  c->add_option("--situation", o->situation, "the transfer rules' situation in force, or all");
+  c->add_option("--rules", o->rules, "a transfer rules file");
+  c->add_flag("--no-early", o->no_early, "point only when the arm is fully extended");
+  c->add_option("--unit-scale", o->unit_scale, "BVH: metres per file unit (default: inferred)");
+  c->add_option("--seconds", o->seconds, "live sources: stop after this long")->check(CLI::Range(0, 86400));
+  c->add_flag("--json", o->json, "one JSON object per symbol edge");
+  c->callback([o, &code] { code = run_symbolize(*o); });
+
+  CaptureSimOptions* m = &all.capture_sim;
+  auto* sim = app.add_subcommand(
+      "capture-sim", "render the scripted performer from virtual cameras to video files and their calibration");
+  sim->add_option("--out", m->out_dir, "folder for camera<N>.avi, cameras.yaml and truth.jsonl")->required();
+  sim->add_option("--cameras", m->cameras, "virtual cameras")->check(CLI::Range(1, 3));
+  sim->add_option("--fps", m->fps, "frames per second")->check(CLI::Range(5.0, 60.0));
+  sim->callback([m, &code] { code = run_capture_sim(*m); });
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -254,6 +309,7 @@ int run_cli(int argc, char** argv) {
   add_pack(app, code, all);
   add_bench(app, code, all);
   add_demo(app, code, all);
+  add_acquire(app, code, all);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

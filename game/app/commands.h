@@ -97,6 +97,11 @@ struct PlayOptions {
   bool checksums = false;  // print the sim checksum every second
   std::string screenshot;  // with a window: write the last frame here
   std::string record;      // write the game's replay file here ("": none)
+  // The person's body as input, in order of preference (body_input.h): a
+  // camera rig, a VMC stream, a BVH file; keyboard and gamepad always work too.
+  // Headless, a chain makes seat 0 the person's instead of a bot's.
+  std::vector<std::string> inputs;
+  std::string situation = "standing";  // the transfer rules' situation the inputs send under
 };
 int run_play(const PlayOptions& o);
 
@@ -140,5 +145,49 @@ struct NetBenchOptions {
   bool json = false;
 };
 int run_net_bench(const NetBenchOptions& o);
+
+// `rhp symbolize` (symbolize_command.cpp): body frames → the symbols a site sends.
+struct SymbolizeOptions {
+  std::string bvh;                   // a BVH file
+  std::vector<std::string> cameras;  // devices ("0", "/dev/video0") or video files, one per calibrated camera
+  std::string calibration;           // cameras.yaml from rhp calibrate
+  int vmc_port = 0;                  // > 0: a VMC (OSC) stream on this UDP port
+  std::string bind = "127.0.0.1";    // the VMC listener's address
+  bool scripted = false;             // the closed loop's scripted performer, without cameras
+  int participants = 5;              // the room: the others on a row in front (front_row_view)
+  std::string situation = "standing";  // of the transfer rules; "all": no filtering
+  std::string rules;                 // transfer rules file ("": the assets' default)
+  bool no_early = false;             // pointing only when the arm is fully extended
+  double unit_scale = 0.0;           // BVH metres per unit (0: infer)
+  int seconds = 0;                   // live sources: stop after this long (0: until the source ends)
+  bool json = false;
+};
+int run_symbolize(const SymbolizeOptions& o);
+
+// `rhp capture-sim` (capture_bench_command.cpp): the closed loop written out
+// as video files, their calibration and the ground truth, for `rhp symbolize --camera`.
+struct CaptureSimOptions {
+  std::string out_dir;
+  int cameras = 2;
+  double fps = 30.0;
+};
+int run_capture_sim(const CaptureSimOptions& o);
+
+// `rhp bench capture`: the rig's cost per frame on one core and its accuracy.
+struct CaptureBenchOptions {
+  int frames = 300;
+  double min_time_s = 1.0;
+  bool json = false;
+};
+int run_capture_bench(const CaptureBenchOptions& o);
+
+// `rhp bench bandwidth`: symbol stream against raw capture for one session.
+struct BandwidthBenchOptions {
+  std::string bvh;  // "": the scripted performer
+  std::string situation = "standing";
+  double capture_hz = 0.0;  // 0: the source's own rate
+  bool json = false;
+};
+int run_bandwidth_bench(const BandwidthBenchOptions& o);
 
 }  // namespace rhp::app

@@ -138,6 +138,8 @@ struct WindowSettings {
   std::string command = "rhp play";  // starts every message
   std::string show_as;
   std::string screenshot;
+  std::vector<std::string> inputs;     // the person's body input chain (body_input.h)
+  std::string situation = "standing";  // the transfer rules' situation it sends under
 };
 // Plays `game` in a window until it is over (then five more seconds) or the
 // window closes. 2 when no window can be opened (the caller goes headless).

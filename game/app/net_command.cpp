@@ -274,6 +274,8 @@ int run_join(const NetOptions& o) {
       ws.command = "rhp join";
       ws.show_as = o.play.show_as;
       ws.screenshot = o.play.screenshot;
+      ws.inputs = o.play.inputs;
+      ws.situation = o.play.situation;
       const int rc = run_window(game, ws, models.value());
       if (rc != 2) {
         if (s.site->phase() == net::LockstepSite::Phase::finished) s.game->print_result(stdout);

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "game/app/body_input.h"
+#include "game/app/capture_loop.h"
 #include "game/app/commands.h"
 #include "game/app/lockstep_game.h"
 #include "game/app/play_session.h"
@@ -35,11 +37,25 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
 
   SiteGame::Config gc;
   gc.options = o;
+  // A body input chain plays seat 0 (on the same virtual clock); bots the rest.
+  const bool person = !o.inputs.empty();
+  if (person) gc.person_seat = 0;
+  auto rules = symbol::load_transfer_rules(asset_dir() + "/transfer_rules/default.json");
+  if (!rules.ok()) {
+    std::fprintf(stderr, "rhp play: %s\n", rules.error().message.c_str());
+    return 1;
+  }
+  const symbol::Situation* situation = rules.value().situation(o.situation);
+  if (person && !situation) {
+    std::fprintf(stderr, "rhp play: the transfer rules have no situation \"%s\"\n", o.situation.c_str());
+    return 2;
+  }
+  BodyInput body = BodyInput::open(o.inputs, clock, situation, front_row_view(std::min(o.players, 9)));
   char header[256];
-  std::snprintf(header, sizeof header,
-                "rhp play: %s, %d participants (all bots), seed %llu, bot errors %d/1000",
+  std::snprintf(header, sizeof header, "rhp play: %s, %d participants (%s), seed %llu, bot errors %d/1000",
                 hw.value()->session().sim().scenario_info().name.c_str(), o.players,
-                static_cast<unsigned long long>(o.seed), o.bot_error_per_mille);
+                person ? "P1 from the body input, bots the rest" : "all bots", static_cast<unsigned long long>(o.seed),
+                o.bot_error_per_mille);
   gc.header = header;
   SiteGame game(gc, models);
   net::SiteConfig sc;
@@ -48,10 +64,16 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
   for (int i = 0; i < o.players; ++i) sc.seats.push_back(static_cast<std::int8_t>(i));
   net::LockstepSite site(sc, *site_end, game.opener(), clock);
   game.attach(site);
+  std::vector<symbol::Symbol> symbols;
   while (site.phase() != net::LockstepSite::Phase::finished &&
          site.phase() != net::LockstepSite::Phase::refused &&
          site.phase() != net::LockstepSite::Phase::lost) {
     now_us += net::kTickUs;
+    if (person && game.world() != nullptr) {
+      symbols.clear();
+      body.poll(symbols);
+      for (const auto& s : symbols) game.submit(0, s);
+    }
     host.update();
     site.update();
   }
@@ -136,6 +158,8 @@ int run_play_window(const PlayOptions& o, const SiteModels& models) {
   WindowSettings ws;
   ws.show_as = o.show_as;
   ws.screenshot = o.screenshot;
+  ws.inputs = o.inputs;
+  ws.situation = o.situation;
   const int rc = run_window(game, ws, models);
   if (rc == 2) return run_play_headless(o, models);
   game.game().print_result(stdout);

@@ -8,6 +8,7 @@
 #include <deque>
 #include <thread>
 
+#include "game/app/body_input.h"
 #include "game/app/commands.h"
 #include "game/app/lockstep_game.h"
 #include "game/app/play_session.h"
@@ -17,6 +18,8 @@
 #include "game/render/image.h"
 #include "game/ui/hud.h"
 #include "game/ui/input.h"
+#include "net/transport.h"
+#include "rhp/symbol/transfer_rules.h"
 
 namespace rhp::app {
 
@@ -131,6 +134,21 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
                                               px->x - static_cast<float>(w) * 0.5f))});
   }
   mapper.value().set_aim_targets(aims);
+  // The person's body, where a source is given: each participant is where the
+  // window shows them.
+  std::vector<std::pair<rhp::symbol::ParticipantId, glm::vec2>> on_screen;
+  for (std::size_t p = 0; p < n; ++p) {
+    if (static_cast<int>(p) == local) continue;
+    const glm::vec3 head(scene.value()->placements()[p] * glm::vec4(0.0f, 1.5f, 0.0f, 1.0f));
+    if (auto px = game::render::to_pixels(camera, w, h, head))
+      on_screen.emplace_back(static_cast<rhp::symbol::ParticipantId>(p), *px);
+  }
+  auto rules = rhp::symbol::load_transfer_rules(asset_dir() + "/transfer_rules/default.json");
+  const rhp::symbol::Situation* situation = rules.ok() ? rules.value().situation(settings.situation) : nullptr;
+  if (!settings.inputs.empty() && situation == nullptr)
+    std::fprintf(stderr, "%s: no transfer rules situation \"%s\"; sending every symbol\n", cmd,
+                 settings.situation.c_str());
+  BodyInput body = BodyInput::open(settings.inputs, net::steady_clock_us, situation, screen_view(on_screen, w, h));
   auto input = game::ui::GlfwInput::create(std::move(mapper).value());
   if (!input.ok()) {
     std::fprintf(stderr, "%s: %s\n", cmd, input.error().message.c_str());
@@ -168,6 +186,7 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
   while (!context.value().should_close()) {
     symbols.clear();
     input.value().poll(symbols);
+    body.poll(symbols);
     if (local >= 0)
       for (const auto& sym : symbols) game.submit(sym);
     game.update();
@@ -200,7 +219,8 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     }
     model.prompt = local >= 0 ? sim.prompt_of(local) : std::string();
     model.script_line = last_line(sim.screen_text());
-    model.input_source = local >= 0 ? input.value().source() : std::string("watching");
+    model.input_source =
+        local < 0 ? std::string("watching") : body.active() ? body.source() : input.value().source();
     model.network = game.network();
     model.feedback.assign(feedback.begin(), feedback.end());
     model.result = sim.finished() ? sim.result() : std::string();
