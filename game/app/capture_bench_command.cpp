@@ -363,6 +363,44 @@ int run_capture_sim(const CaptureSimOptions& o) {
     std::fprintf(stderr, "rhp capture-sim: cannot make %s: %s\n", o.out_dir.c_str(), ec.message().c_str());
     return 1;
   }
+  // The performance as BVH (no GL needed), then, unless --bvh-only, as video.
+  {
+    auto models = load_site_models();
+    if (!models.ok()) {
+      std::fprintf(stderr, "rhp capture-sim: %s\n", models.error().message.c_str());
+      return 1;
+    }
+    auto library = load_pack_library(models.value());
+    if (!library.ok()) {
+      std::fprintf(stderr, "rhp capture-sim: %s\n", library.error().message.c_str());
+      return 1;
+    }
+    CaptureLoopSpec spec;
+    spec.script = default_capture_script();
+    spec.fps = o.fps;
+    auto performer = ScriptedPerformer::create(spec, models.value(), library.value());
+    if (!performer.ok()) {
+      std::fprintf(stderr, "rhp capture-sim: %s\n", performer.error().message.c_str());
+      return 1;
+    }
+    if (Status st = performer.value()->write_bvh(o.out_dir + "/performance.bvh"); !st.ok()) {
+      std::fprintf(stderr, "rhp capture-sim: %s\n", st.error().message.c_str());
+      return 1;
+    }
+    std::ofstream script(o.out_dir + "/script.jsonl");
+    for (const ScriptedGesture& g : spec.script) {
+      script << "{\"action\":\"" << g.action << "\",\"target\":" << (g.target ? std::to_string(*g.target) : "null")
+             << ",\"start\":" << g.start_s << ",\"end\":" << g.end_s << "}\n";
+    }
+    if (!script) {
+      std::fprintf(stderr, "rhp capture-sim: cannot write %s/script.jsonl\n", o.out_dir.c_str());
+      return 1;
+    }
+  }
+  if (o.bvh_only) {
+    std::printf("rhp capture-sim: performance.bvh and script.jsonl in %s\n", o.out_dir.c_str());
+    return 0;
+  }
   auto loop = render_loop(o.cameras, 0, o.fps);
   if (!loop.ok()) {
     std::fprintf(stderr, "rhp capture-sim: %s\n", loop.error().message.c_str());
@@ -388,14 +426,10 @@ int run_capture_sim(const CaptureSimOptions& o) {
     std::fprintf(stderr, "rhp capture-sim: %s\n", st.error().message.c_str());
     return 1;
   }
-  std::ofstream truth(o.out_dir + "/script.jsonl");
-  for (const ScriptedGesture& g : f.script) {
-    truth << "{\"action\":\"" << g.action << "\",\"target\":" << (g.target ? std::to_string(*g.target) : "null")
-          << ",\"start\":" << g.start_s << ",\"end\":" << g.end_s << "}\n";
-  }
-  std::printf("rhp capture-sim: %zu frames from %d cameras in %s (camera<N>.avi, cameras.yaml, script.jsonl)\n",
-              f.images.size(), o.cameras, o.out_dir.c_str());
-  return truth ? 0 : 1;
+  std::printf(
+      "rhp capture-sim: %zu frames from %d cameras in %s (camera<N>.avi, cameras.yaml, performance.bvh, script.jsonl)\n",
+      f.images.size(), o.cameras, o.out_dir.c_str());
+  return 0;
 }
 
 }  // namespace rhp::app

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <cstdio>
+#include <functional>
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/euler_angles.hpp>
 #include <numbers>
 
 #include "rhp/body/pose.h"
@@ -22,7 +26,7 @@ glm::vec3 at(const body::ModelTransform& t, glm::vec3 local) { return t.translat
 std::vector<ScriptedGesture> default_capture_script() {
   return {
       {"pointing", 1, 1.5, 3.0},         {"hands_up", std::nullopt, 4.0, 5.5},
-      {"head_turn", 3, 6.5, 8.0},        {"pointing", 4, 9.0, 10.5},
+      {"head_turn", 4, 6.5, 8.0},        {"pointing", 4, 9.0, 10.5},
       {"raise_right_hand", std::nullopt, 11.5, 12.7}, {"pointing", 2, 13.5, 15.0},
   };
 }
@@ -127,6 +131,74 @@ void ScriptedPerformer::pose(int k, body::BodyFrame& truth) {
   truth.facing_confidence = 1.0f;
 }
 
+Status ScriptedPerformer::write_bvh(const std::string& path) {
+  using body::Bone;
+  // The body's bones in hierarchy order (parents first), and the end of each chain.
+  const std::vector<Bone> bones = {Bone::hips,           Bone::spine,          Bone::chest,
+                                   Bone::upper_chest,    Bone::neck,           Bone::head,
+                                   Bone::left_shoulder,  Bone::left_upper_arm, Bone::left_lower_arm,
+                                   Bone::left_hand,      Bone::right_shoulder, Bone::right_upper_arm,
+                                   Bone::right_lower_arm, Bone::right_hand,    Bone::left_upper_leg,
+                                   Bone::left_lower_leg, Bone::left_foot,      Bone::left_toes,
+                                   Bone::right_upper_leg, Bone::right_lower_leg, Bone::right_foot,
+                                   Bone::right_toes};
+  const body::Skeleton& sk = body::Skeleton::default_humanoid();
+  std::string text = "HIERARCHY\n";
+  // Writes `b` and its children among `bones`, depth-first.
+  std::function<void(Bone, int)> write = [&](Bone b, int depth) {
+    const std::string pad(static_cast<std::size_t>(depth) * 2, ' ');
+    const glm::vec3 o = sk.rest_offset[static_cast<std::size_t>(body::index(b))];
+    char line[160];
+    text += pad + (b == Bone::hips ? "ROOT " : "JOINT ") + std::string(body::vrm_name(b)) + "\n" + pad + "{\n";
+    std::snprintf(line, sizeof line, "%s  OFFSET %.5f %.5f %.5f\n", pad.c_str(), static_cast<double>(o.x),
+                  static_cast<double>(o.y), static_cast<double>(o.z));
+    text += line;
+    text += pad + (b == Bone::hips ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                                   : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
+    bool leaf = true;
+    for (Bone c : bones) {
+      if (body::parent(c) == b) {
+        write(c, depth + 1);
+        leaf = false;
+      }
+    }
+    if (leaf) text += pad + "  End Site\n" + pad + "  {\n" + pad + "    OFFSET 0 0.05 0\n" + pad + "  }\n";
+    text += pad + "}\n";
+  };
+  write(Bone::hips, 0);
+
+  // Play the script again from its start.
+  auto fresh = game::present::AvatarPresenter::create(presenter_->pack());
+  if (!fresh.ok()) return fresh.error();
+  *presenter_ = std::move(fresh).value();
+  next_ = 0;
+  char line[96];
+  std::snprintf(line, sizeof line, "MOTION\nFrames: %d\nFrame Time: %.6f\n", frame_count_, 1.0 / spec_.fps);
+  text += line;
+  body::BodyFrame truth;
+  for (int k = 0; k < frame_count_; ++k) {
+    pose(k, truth);
+    const body::Pose& p = presenter_->pose();
+    std::snprintf(line, sizeof line, "%.5f %.5f %.5f", static_cast<double>(p.root_translation.x),
+                  static_cast<double>(p.root_translation.y), static_cast<double>(p.root_translation.z));
+    text += line;
+    for (Bone b : bones) {
+      float z = 0.0f, x = 0.0f, y = 0.0f;
+      glm::extractEulerAngleZXY(glm::mat4_cast(p[b]), z, x, y);
+      std::snprintf(line, sizeof line, " %.4f %.4f %.4f", static_cast<double>(glm::degrees(z)),
+                    static_cast<double>(glm::degrees(x)), static_cast<double>(glm::degrees(y)));
+      text += line;
+    }
+    text += "\n";
+  }
+  next_ = pending_.size();  // the script has been played
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return fail("capture loop: cannot write " + path);
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) return fail("capture loop: cannot write " + path);
+  return {};
+}
+
 CaptureLoop::~CaptureLoop() = default;
 
 Expected<std::unique_ptr<CaptureLoop>> CaptureLoop::create(const CaptureLoopSpec& spec, const SiteModels& models,
@@ -144,7 +216,12 @@ Expected<std::unique_ptr<CaptureLoop>> CaptureLoop::create(const CaptureLoopSpec
   auto performer = ScriptedPerformer::create(spec, models, library);
   if (!performer.ok()) return performer.error();
   loop->performer_ = std::move(performer).value();
-  auto renderer = game::render::Renderer::create();
+  // The person as a camera sees them: their own colours (no display tint) and
+  // no drawn outline.
+  game::render::RendererOptions ro;
+  ro.tint_mix = 0.0f;
+  ro.outline_width = 0.0f;
+  auto renderer = game::render::Renderer::create(ro);
   if (!renderer.ok()) return renderer.error();
   loop->renderer_ = std::make_unique<game::render::Renderer>(std::move(renderer).value());
   auto gpu = game::render::GpuFigure::create(*library.resolve("human", "", nullptr).figure);
@@ -170,7 +247,17 @@ Expected<std::unique_ptr<CaptureLoop>> CaptureLoop::create(const CaptureLoopSpec
 
 Status CaptureLoop::render(int k, std::vector<std::vector<std::uint8_t>>& bgr, body::BodyFrame& truth) {
   performer_->pose(k, truth);
-  const game::present::AvatarPresenter& presenter = performer_->presenter();
+  return draw(performer_->presenter(), bgr);
+}
+
+Status CaptureLoop::render_pose(const body::Pose& pose, std::vector<std::vector<std::uint8_t>>& bgr) {
+  auto presenter = game::present::AvatarPresenter::create(performer_->presenter().pack());
+  if (!presenter.ok()) return presenter.error();
+  presenter.value().set_pose(pose);
+  return draw(presenter.value(), bgr);
+}
+
+Status CaptureLoop::draw(const game::present::AvatarPresenter& presenter, std::vector<std::vector<std::uint8_t>>& bgr) {
   game::render::AvatarDraw draw;
   draw.figure = gpu_.get();
   draw.palette = presenter.palette();
@@ -183,6 +270,7 @@ Status CaptureLoop::render(int k, std::vector<std::vector<std::uint8_t>>& bgr, b
     frame.camera = views_[c];
     frame.avatars = std::span<const game::render::AvatarDraw>(&draw, 1);
     frame.draw_scenery = spec_.draw_scenery;
+    if (!spec_.draw_scenery) frame.background = glm::vec3(0.74f, 0.74f, 0.71f);  // a plain grey backdrop
     frame.draw_name_tags = false;
     if (Status st = renderer_->draw(*context_, frame); !st.ok()) return st;
     const game::render::Image image = context_->read_pixels();

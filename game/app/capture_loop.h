@@ -44,7 +44,7 @@ struct CaptureLoopSpec {
   bool draw_scenery = false;  // a plain backdrop, as a capture room has
 };
 
-// The default script: idle, point at P1, hands up, head turn to P3, point at
+// The default script: idle, point at P1, hands up, head turn to P4, point at
 // P4, raise the right hand, point at P2, idle.
 std::vector<ScriptedGesture> default_capture_script();
 
@@ -61,6 +61,11 @@ class ScriptedPerformer {
   // writes its joints as the rig defines them (rhp::acquire::rest_point).
   void pose(int k, body::BodyFrame& truth);
   const game::present::AvatarPresenter& presenter() const { return *presenter_; }
+  game::present::AvatarPresenter& presenter() { return *presenter_; }
+  // Plays the whole script from the start and writes it as a BVH file: the
+  // body's bones (no fingers, eyes or jaw) with VRM names, metres, ZXY
+  // rotations — what `rhp symbolize FILE.bvh` reads back. Resets the performer.
+  Status write_bvh(const std::string& path);
 
  private:
   ScriptedPerformer() = default;
@@ -96,9 +101,13 @@ class CaptureLoop {
   // camera i's image (BGR, top row first, width*3 bytes a row); `truth` the
   // figure's joints as the rig defines them (rhp::acquire::rest_point).
   Status render(int k, std::vector<std::vector<std::uint8_t>>& bgr, body::BodyFrame& truth);
+  // Draws the avatar in `pose` (the calibration pose: Pose::identity() is the
+  // T-pose) from every camera, outside the script.
+  Status render_pose(const body::Pose& pose, std::vector<std::vector<std::uint8_t>>& bgr);
 
  private:
   CaptureLoop() = default;
+  Status draw(const game::present::AvatarPresenter& presenter, std::vector<std::vector<std::uint8_t>>& bgr);
 
   CaptureLoopSpec spec_;
   const game::render::Context* context_ = nullptr;

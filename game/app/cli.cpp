@@ -289,9 +289,10 @@ void add_acquire(CLI::App& app, int& code, AllOptions& all) {
   CaptureSimOptions* m = &all.capture_sim;
   auto* sim = app.add_subcommand(
       "capture-sim", "render the scripted performer from virtual cameras to video files and their calibration");
-  sim->add_option("--out", m->out_dir, "folder for camera<N>.avi, cameras.yaml and truth.jsonl")->required();
+  sim->add_option("--out", m->out_dir, "folder for camera<N>.avi, cameras.yaml, performance.bvh and script.jsonl")->required();
   sim->add_option("--cameras", m->cameras, "virtual cameras")->check(CLI::Range(1, 3));
   sim->add_option("--fps", m->fps, "frames per second")->check(CLI::Range(5.0, 60.0));
+  sim->add_flag("--bvh-only", m->bvh_only, "only the performance as BVH and the script (no rendering)");
   sim->callback([m, &code] { code = run_capture_sim(*m); });
 }
 

@@ -170,6 +170,7 @@ struct CaptureSimOptions {
   std::string out_dir;
   int cameras = 2;
   double fps = 30.0;
+  bool bvh_only = false;  // only performance.bvh and script.jsonl (no GL)
 };
 int run_capture_sim(const CaptureSimOptions& o);
 

@@ -11,6 +11,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -41,6 +42,9 @@ struct FrameDesc {
   std::span<const AvatarDraw> avatars{};
   std::string_view screen_text{};  // classroom board text, lines split at '\n'; ASCII
   bool draw_scenery = true;        // false: only avatars (and tags) on the background colour
+  // The background colour; nullopt: the scene's own. (A capture room's plain
+  // backdrop for the camera rig's closed loop.)
+  std::optional<glm::vec3> background{};
   bool draw_name_tags = true;
 };
 

@@ -42,12 +42,13 @@ bool HsvRange::contains(std::uint8_t h, std::uint8_t s, std::uint8_t v) const {
 
 ColourModel ColourModel::defaults() {
   ColourModel m;
-  // Skin: red-orange hues, moderate saturation, not dark (dark is shoes and hair).
-  m[BlobClass::skin] = HsvRange{172, 25, 35, 190, 110, 255};
+  // Skin: red-orange hues, moderate saturation, lit or in shade; brown leather
+  // of the same hue is far more saturated.
+  m[BlobClass::skin] = HsvRange{172, 25, 35, 150, 60, 255};
   // The human pack's clothes: a blue shirt, slate trousers, brown shoes.
-  m[BlobClass::shirt] = HsvRange{100, 120, 110, 255, 60, 255};
-  m[BlobClass::trousers] = HsvRange{100, 130, 40, 140, 20, 110};
-  m[BlobClass::shoes] = HsvRange{5, 22, 110, 255, 25, 130};
+  m[BlobClass::shirt] = HsvRange{95, 125, 130, 255, 40, 255};
+  m[BlobClass::trousers] = HsvRange{95, 135, 40, 125, 15, 110};
+  m[BlobClass::shoes] = HsvRange{0, 25, 130, 255, 15, 140};
   return m;
 }
 

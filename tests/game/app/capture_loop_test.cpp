@@ -1,0 +1,191 @@
+// The camera rig's closed loop, on Mesa under Xvfb: the human avatar acts out
+// the default script (point at P1, hands up, head turn to P4, point at P4,
+// raise the right hand, point at P2), three virtual calibrated cameras draw
+// it, and the rig plus the recognisers must give back the joints and the
+// script's symbols — and nothing while the person stands idle.
+#include "game/app/capture_loop.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+
+#include "game/render/context.h"
+#include "rhp/acquire/camera_rig.h"
+#include "rhp/symbol/symbolizer.h"
+
+namespace rhp::app {
+namespace {
+
+using body::Joint;
+
+struct Rendered {
+  std::vector<std::vector<std::vector<std::uint8_t>>> images;  // [frame][camera]
+  std::vector<body::BodyFrame> truth;
+  std::vector<acquire::CameraModel> cameras;
+  std::vector<symbol::ViewTarget> view;
+  std::vector<std::vector<std::uint8_t>> calibration_pose;  // [camera]
+  std::vector<ScriptedGesture> script;
+};
+
+class CaptureLoopTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    setenv("RHP_ASSETS", (std::string(RHP_SOURCE_DIR) + "/assets").c_str(), 0);
+    game::render::ContextOptions co;
+    co.width = 640;
+    co.height = 480;
+    auto context = game::render::Context::create(co);
+    ASSERT_TRUE(context.ok()) << context.error().message;
+    auto models = load_site_models();
+    ASSERT_TRUE(models.ok()) << models.error().message;
+    auto library = load_pack_library(models.value());
+    ASSERT_TRUE(library.ok()) << library.error().message;
+    CaptureLoopSpec spec;
+    spec.script = default_capture_script();
+    // 20 frames a second keeps the loop short; the recognisers go by timestamps.
+    spec.fps = 20.0;
+    {
+      auto loop = CaptureLoop::create(spec, models.value(), library.value(), context.value());
+      ASSERT_TRUE(loop.ok()) << loop.error().message;
+      rendered_ = new Rendered();
+      rendered_->cameras = loop.value()->cameras();
+      rendered_->view = loop.value()->view_targets();
+      rendered_->script = spec.script;
+      const int n = loop.value()->frame_count();
+      rendered_->images.resize(static_cast<std::size_t>(n));
+      rendered_->truth.resize(static_cast<std::size_t>(n));
+      for (int k = 0; k < n; ++k) {
+        const Status st = loop.value()->render(k, rendered_->images[static_cast<std::size_t>(k)],
+                                               rendered_->truth[static_cast<std::size_t>(k)]);
+        ASSERT_TRUE(st.ok()) << st.error().message;
+      }
+      ASSERT_TRUE(loop.value()->render_pose(body::Pose::identity(), rendered_->calibration_pose).ok());
+    }
+  }
+  static void TearDownTestSuite() {
+    delete rendered_;
+    rendered_ = nullptr;
+  }
+
+  static std::vector<acquire::ImageView> views(const std::vector<std::vector<std::uint8_t>>& images, int cameras) {
+    std::vector<acquire::ImageView> v;
+    for (int c = 0; c < cameras; ++c)
+      v.push_back(acquire::ImageView{640, 480, 3, 640 * 3, images[static_cast<std::size_t>(c)]});
+    return v;
+  }
+
+  // The rig over every frame with the first `cameras` cameras.
+  static std::vector<body::BodyFrame> track(int cameras) {
+    std::vector<acquire::CameraModel> cams(rendered_->cameras.begin(), rendered_->cameras.begin() + cameras);
+    auto rig = acquire::CameraRig::create(cams);
+    EXPECT_TRUE(rig.ok()) << rig.error().message;
+    std::vector<body::BodyFrame> out(rendered_->truth.size());
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const Status st = rig.value().process(views(rendered_->images[k], cameras), rendered_->truth[k].timestamp_us, out[k]);
+      EXPECT_TRUE(st.ok()) << st.error().message;
+    }
+    return out;
+  }
+
+  static Rendered* rendered_;
+};
+Rendered* CaptureLoopTest::rendered_ = nullptr;
+
+double percentile(std::vector<double> xs, double q) {
+  std::sort(xs.begin(), xs.end());
+  return xs.empty() ? 0.0 : xs[static_cast<std::size_t>(q * static_cast<double>(xs.size() - 1))];
+}
+
+TEST_F(CaptureLoopTest, TrackedJointsFollowTheFigure) {
+  for (int cameras : {3, 2}) {
+    const auto frames = track(cameras);
+    std::vector<double> err;
+    int missing = 0;
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      for (Joint j : {Joint::head, Joint::torso, Joint::left_hand, Joint::right_hand, Joint::left_foot,
+                      Joint::right_foot}) {
+        if (frames[k][j].confidence <= 0.0f) {
+          ++missing;
+          continue;
+        }
+        err.push_back(glm::length(frames[k][j].position - rendered_->truth[k][j].position));
+      }
+    }
+    double sum = 0.0;
+    for (double e : err) sum += e;
+    const double mean = sum / static_cast<double>(err.size());
+    std::cout << cameras << " cameras: joint error mean " << mean * 1e3 << " mm, p95 "
+              << percentile(err, 0.95) * 1e3 << " mm, " << missing << " joint-frames missing of "
+              << frames.size() * 6 << "\n";
+    EXPECT_LT(mean, 0.04) << cameras << " cameras";
+    EXPECT_LT(percentile(err, 0.95), 0.10) << cameras << " cameras";
+    EXPECT_LT(missing, static_cast<int>(frames.size() * 6 / 20)) << cameras << " cameras";
+  }
+}
+
+TEST_F(CaptureLoopTest, SymbolsFollowTheScriptAndNothingWhileIdle) {
+  const auto frames = track(3);
+  symbol::Symbolizer sym;
+  ASSERT_TRUE(sym.set_view(rendered_->view).ok());
+  std::vector<symbol::Recognized> edges;
+  for (const auto& f : frames) sym.on_frame(f, edges);
+  for (const auto& e : edges)
+    std::cout << static_cast<double>(e.timestamp_us) * 1e-6 << " " << symbol::to_string(e.symbol) << "\n";
+
+  auto expected_for = [](const ScriptedGesture& g) {
+    if (g.action == "pointing") return symbol::Symbol::pointing_at(*g.target);
+    if (g.action == "head_turn") return symbol::Symbol::head_turn_to(*g.target);
+    if (g.action == "hands_up") return symbol::Symbol::hands_up();
+    return symbol::Symbol::raise_hand(symbol::Side::right);
+  };
+  // Each gesture's symbol starts while it is performed.
+  for (const ScriptedGesture& g : rendered_->script) {
+    const symbol::Symbol want = expected_for(g);
+    const bool found = std::any_of(edges.begin(), edges.end(), [&](const symbol::Recognized& r) {
+      const double t = static_cast<double>(r.timestamp_us) * 1e-6;
+      return r.symbol == want && t >= g.start_s && t <= g.end_s;
+    });
+    EXPECT_TRUE(found) << g.action << " at " << g.start_s << " s: no " << symbol::to_string(want);
+  }
+  // Every start lies within a gesture (its homeward takes up to a second), and
+  // names that gesture's symbol: nothing while idle, no wrong target.
+  for (const auto& r : edges) {
+    if (r.symbol.edge != symbol::Edge::start) continue;
+    const double t = static_cast<double>(r.timestamp_us) * 1e-6;
+    const auto g = std::find_if(rendered_->script.begin(), rendered_->script.end(),
+                                [&](const ScriptedGesture& s) { return t >= s.start_s && t <= s.end_s + 1.0; });
+    ASSERT_NE(g, rendered_->script.end()) << symbol::to_string(r.symbol) << " at " << t << " s, while idle";
+    EXPECT_EQ(r.symbol, expected_for(*g)) << "at " << t << " s during " << g->action;
+  }
+}
+
+TEST_F(CaptureLoopTest, TheCalibrationPoseTeachesColoursAndHeight) {
+  auto rig = acquire::CameraRig::create(rendered_->cameras, acquire::ColourModel::defaults(),
+                                        acquire::BodyDimensions{1.5});
+  ASSERT_TRUE(rig.ok());
+  const Status st = rig.value().learn_from_calibration_pose(views(rendered_->calibration_pose, 3), glm::dvec3(0.0));
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  EXPECT_NEAR(rig.value().body().height_m, 1.7, 0.05);
+  // The learned shirt range holds the pack's blue (H ≈ 109) and not the skin.
+  const acquire::HsvRange shirt = rig.value().colours()[acquire::BlobClass::shirt];
+  EXPECT_TRUE(shirt.contains(109, 186, 170));
+  EXPECT_FALSE(shirt.contains(12, 88, 230));
+}
+
+TEST_F(CaptureLoopTest, AFrameOfTheWrongSizeIsRefusedByCamera) {
+  auto rig = acquire::CameraRig::create(rendered_->cameras);
+  ASSERT_TRUE(rig.ok());
+  std::vector<std::uint8_t> small(320 * 240 * 3);
+  std::vector<acquire::ImageView> v = views(rendered_->images[0], 3);
+  v[1] = acquire::ImageView{320, 240, 3, 320 * 3, small};
+  body::BodyFrame out;
+  const Status st = rig.value().process(v, 0, out);
+  ASSERT_FALSE(st.ok());
+  EXPECT_THAT(st.error().message, ::testing::HasSubstr("camera 1 (virtual1): a 320x240 frame from a 640x480 camera"));
+}
+
+}  // namespace
+}  // namespace rhp::app
