@@ -1,0 +1,50 @@
+// The 1€ filter; the algorithm is the paper's, applied to a 3-vector.
+#include "rhp/acquire/one_euro.h"
+
+#include <glm/geometric.hpp>
+#include <numbers>
+
+#include "rhp/core/assert.h"
+
+namespace rhp::acquire {
+namespace {
+
+// Smoothing factor of a first-order low-pass with cutoff fc over a step dt (s).
+double alpha(double cutoff_hz, double dt_s) {
+  const double tau = 1.0 / (2.0 * std::numbers::pi * cutoff_hz);
+  return 1.0 / (1.0 + tau / dt_s);
+}
+
+}  // namespace
+
+OneEuroFilter::OneEuroFilter(Params params) : params_(params) {
+  RHP_ASSERT(params_.min_cutoff_hz > 0.0 && params_.d_cutoff_hz > 0.0 && params_.beta >= 0.0,
+             "OneEuroFilter: cutoffs must be > 0 and beta >= 0");
+}
+
+glm::dvec3 OneEuroFilter::filter(glm::dvec3 x, std::int64_t t_us) {
+  if (!started_) {
+    started_ = true;
+    last_t_us_ = t_us;
+    x_hat_ = x;
+    dx_hat_ = glm::dvec3(0.0);
+    return x_hat_;
+  }
+  if (t_us <= last_t_us_) return x_hat_;
+  const double dt = static_cast<double>(t_us - last_t_us_) * 1e-6;
+  last_t_us_ = t_us;
+
+  const glm::dvec3 dx = (x - x_hat_) / dt;
+  dx_hat_ = glm::mix(dx_hat_, dx, alpha(params_.d_cutoff_hz, dt));
+  const double cutoff = params_.min_cutoff_hz + params_.beta * glm::length(dx_hat_);
+  x_hat_ = glm::mix(x_hat_, x, alpha(cutoff, dt));
+  return x_hat_;
+}
+
+void OneEuroFilter::reset() {
+  started_ = false;
+  x_hat_ = glm::dvec3(0.0);
+  dx_hat_ = glm::dvec3(0.0);
+}
+
+}  // namespace rhp::acquire
