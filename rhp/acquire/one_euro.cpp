@@ -35,9 +35,11 @@ glm::dvec3 OneEuroFilter::filter(glm::dvec3 x, std::int64_t t_us) {
   last_t_us_ = t_us;
 
   const glm::dvec3 dx = (x - x_hat_) / dt;
-  dx_hat_ = glm::mix(dx_hat_, dx, alpha(params_.d_cutoff_hz, dt));
+  // Written as prev + a·(new − prev) rather than glm::mix's (1 − a)·prev + a·new:
+  // a constant input then gives exactly that constant back, not a rounding of it.
+  dx_hat_ += alpha(params_.d_cutoff_hz, dt) * (dx - dx_hat_);
   const double cutoff = params_.min_cutoff_hz + params_.beta * glm::length(dx_hat_);
-  x_hat_ = glm::mix(x_hat_, x, alpha(cutoff, dt));
+  x_hat_ += alpha(cutoff, dt) * (x - x_hat_);
   return x_hat_;
 }
 
