@@ -1,6 +1,7 @@
 // The 1€ filter; the algorithm is the paper's, applied to a 3-vector.
 #include "rhp/acquire/one_euro.h"
 
+#include <cstdint>
 #include <glm/geometric.hpp>
 #include <numbers>
 
@@ -31,7 +32,11 @@ glm::dvec3 OneEuroFilter::filter(glm::dvec3 x, std::int64_t t_us) {
     return x_hat_;
   }
   if (t_us <= last_t_us_) return x_hat_;
-  const double dt = static_cast<double>(t_us - last_t_us_) * 1e-6;
+  // The difference in unsigned arithmetic: t_us > last_t_us_ here, and the true
+  // gap always fits in 64 unsigned bits, while a signed subtraction of far-apart
+  // timestamps (a clock jump) could overflow.
+  const double dt =
+      static_cast<double>(static_cast<std::uint64_t>(t_us) - static_cast<std::uint64_t>(last_t_us_)) * 1e-6;
   last_t_us_ = t_us;
 
   const glm::dvec3 dx = (x - x_hat_) / dt;

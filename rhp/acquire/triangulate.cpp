@@ -40,12 +40,14 @@ std::optional<Solution> solve(std::span<const ViewObservation> obs,
   int rows = 0;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     if (!use[i] || !(obs[i].weight > 0.0)) continue;
+    if (!std::isfinite(obs[i].weight)) return std::nullopt;
     const glm::dmat3x4& p = obs[i].projection;
     const glm::dvec4 eq[2] = {obs[i].pixel.x * row(p, 2) - row(p, 0), obs[i].pixel.y * row(p, 2) - row(p, 1)};
     for (const glm::dvec4& e : eq) {
       const double len = glm::length(e);
       if (!(len > 0.0) || !std::isfinite(len)) return std::nullopt;  // a zero or non-finite projection
       const glm::dvec4 n = e * (obs[i].weight / len);
+      if (!std::isfinite(glm::length(n))) return std::nullopt;
       for (int c = 0; c < 4; ++c) a_storage[static_cast<std::size_t>(rows * 4 + c)] = n[c];
       ++rows;
     }

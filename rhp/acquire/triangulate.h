@@ -51,7 +51,8 @@ std::optional<glm::dvec2> project_point(const glm::dmat3x4& projection, glm::dve
 // point) and then multiplied by the view's weight. The 2N×4 system is solved by
 // SVD in double precision (the right singular vector of the smallest singular
 // value). nullopt for fewer than 2 usable views, a degenerate solution (w ≈ 0: a
-// point at infinity, e.g. parallel rays) or a point behind any used camera.
+// point at infinity, e.g. parallel rays), a point behind any used camera, or a
+// used view with a non-finite weight, projection or pixel.
 // Asserts observations.size() <= kMaxTriangulationViews.
 std::optional<Triangulated> triangulate_dlt(std::span<const ViewObservation> observations);
 

@@ -33,14 +33,13 @@ TEST(OneEuroFilter, ReducesJitterAtRestFourfold) {
   std::normal_distribution<double> jitter(0.0, 0.002);
   const glm::dvec3 rest(0.1, 1.0, 0.2);
   double in_sq = 0.0, out_sq = 0.0;
-  int n = 0;
+
   for (int i = 0; i < 2000; ++i) {
     const glm::dvec3 noisy = rest + glm::dvec3(jitter(rng), jitter(rng), jitter(rng));
     const glm::dvec3 out = f.filter(noisy, i * kFrameUs);
     if (i < 100) continue;  // let the filter settle
     in_sq += glm::dot(noisy - rest, noisy - rest);
     out_sq += glm::dot(out - rest, out - rest);
-    ++n;
   }
   const double ratio = std::sqrt(out_sq / in_sq);
   EXPECT_LT(ratio, 0.25);  // at least a fourfold reduction (seeded: measured 0.225)
