@@ -6,11 +6,8 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/vec4.hpp>
-#include <opencv2/core.hpp>
-#include <string>
 
 #include "rhp/core/assert.h"
-#include "rhp/core/log.h"
 
 namespace rhp::acquire {
 namespace {
@@ -21,10 +18,55 @@ constexpr double kMinDepth = 1e-6;
 // The solution is a unit 4-vector (X, Y, Z, W); |W| below this means the point
 // is some 1e8 units away — parallel rays, i.e. a point at infinity.
 constexpr double kMinHomogeneousW = 1e-8;
-// Second-smallest over largest singular value below this: the null space is two
-// dimensional (all views share one centre, or one view is repeated) and the
-// point slides along a ray, so there is no answer to give.
-constexpr double kMinSingularRatio = 1e-12;
+// Second-smallest over largest eigenvalue of AᵀA below this (a singular-value
+// ratio of 1e-6, as AᵀA squares them; rounding leaves a true zero near 1e-16):
+// the null space is two dimensional (all views share one centre, or one view is
+// repeated) and the point slides along a ray, so there is no answer to give.
+constexpr double kMinEigenRatio = 1e-12;
+// Cyclic Jacobi converges quadratically; a 4×4 needs 5–6 sweeps, this is a cap.
+constexpr int kMaxJacobiSweeps = 32;
+
+using Sym4 = std::array<std::array<double, 4>, 4>;
+
+// Eigen-decomposition of a symmetric 4×4 by cyclic Jacobi rotations: `a` ends
+// diagonal (its eigenvalues), column j of `v` is the eigenvector of a[j][j].
+// Chosen over an SVD of the 2N×4 system because it is exact enough here (the
+// tests recover points to 1e-9 m), needs no allocation per call, and cannot throw.
+void jacobi_eigen(Sym4& a, Sym4& v) {
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) v[i][j] = i == j ? 1.0 : 0.0;
+  for (int sweep = 0; sweep < kMaxJacobiSweeps; ++sweep) {
+    double off = 0.0, diag = 0.0;
+    for (int p = 0; p < 4; ++p) {
+      diag += a[p][p] * a[p][p];
+      for (int q = p + 1; q < 4; ++q) off += a[p][q] * a[p][q];
+    }
+    if (off <= 1e-36 * diag || off == 0.0) return;
+    for (int p = 0; p < 3; ++p) {
+      for (int q = p + 1; q < 4; ++q) {
+        if (a[p][q] == 0.0) continue;
+        const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+        const double t = (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (int k = 0; k < 4; ++k) {  // a ← a·J
+          const double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq;
+          a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 4; ++k) {  // a ← Jᵀ·a
+          const double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk;
+          a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 4; ++k) {  // v ← v·J
+          const double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq;
+          v[k][q] = s * vkp + c * vkq;
+        }
+      }
+    }
+  }
+}
 
 glm::dvec4 row(const glm::dmat3x4& p, int r) { return p[r]; }
 
@@ -35,8 +77,9 @@ struct Solution {
 
 std::optional<Solution> solve(std::span<const ViewObservation> obs,
                               const std::array<bool, kMaxTriangulationViews>& use) {
-  // Caller-owned storage for the 2N×4 system: at most 32 rows, on the stack.
-  std::array<double, 2 * kMaxTriangulationViews * 4> a_storage{};
+  // The normal matrix AᵀA of the 2N×4 system, accumulated row by row: the
+  // system itself is never stored, and AᵀA has the same null vector.
+  Sym4 ata{};
   int rows = 0;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     if (!use[i] || !(obs[i].weight > 0.0)) continue;
@@ -48,25 +91,24 @@ std::optional<Solution> solve(std::span<const ViewObservation> obs,
       if (!(len > 0.0) || !std::isfinite(len)) return std::nullopt;  // a zero or non-finite projection
       const glm::dvec4 n = e * (obs[i].weight / len);
       if (!std::isfinite(glm::length(n))) return std::nullopt;
-      for (int c = 0; c < 4; ++c) a_storage[static_cast<std::size_t>(rows * 4 + c)] = n[c];
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) ata[r][c] += n[r] * n[c];
       ++rows;
     }
   }
   const int views = rows / 2;
   if (views < 2) return std::nullopt;
+  for (const auto& r : ata)
+    for (double e : r)
+      if (!std::isfinite(e)) return std::nullopt;  // overflow from huge weights
 
-  glm::dvec4 x{0.0};
-  try {
-    cv::Mat a(rows, 4, CV_64F, a_storage.data());
-    cv::Mat w, u, vt;
-    cv::SVD::compute(a, w, u, vt);
-    const double s0 = w.at<double>(0), s2 = w.at<double>(2);
-    if (!(s0 > 0.0) || s2 / s0 < kMinSingularRatio) return std::nullopt;
-    for (int c = 0; c < 4; ++c) x[c] = vt.at<double>(3, c);
-  } catch (const cv::Exception& e) {
-    log_warn("acquire", std::string("triangulate: OpenCV SVD failed: ") + e.what());
-    return std::nullopt;
-  }
+  Sym4 vecs{};
+  jacobi_eigen(ata, vecs);
+  std::array<int, 4> order = {0, 1, 2, 3};  // eigenvalues ascending
+  std::sort(order.begin(), order.end(), [&](int l, int r) { return ata[l][l] < ata[r][r]; });
+  const double largest = ata[order[3]][order[3]], second_smallest = ata[order[1]][order[1]];
+  if (!(largest > 0.0) || !(second_smallest / largest >= kMinEigenRatio)) return std::nullopt;
+  const glm::dvec4 x(vecs[0][order[0]], vecs[1][order[0]], vecs[2][order[0]], vecs[3][order[0]]);
   if (!(std::abs(x.w) >= kMinHomogeneousW)) return std::nullopt;
   const glm::dvec3 point = glm::dvec3(x) / x.w;
 

@@ -48,9 +48,10 @@ std::optional<glm::dvec2> project_point(const glm::dmat3x4& projection, glm::dve
 // x·P3 − P1 and y·P3 − P2; each row is scaled to unit length (row normalisation:
 // it puts every view's equations on the same footing whatever its focal length
 // and pixel coordinates, which is what Hartley's normalisation buys for a single
-// point) and then multiplied by the view's weight. The 2N×4 system is solved by
-// SVD in double precision (the right singular vector of the smallest singular
-// value). nullopt for fewer than 2 usable views, a degenerate solution (w ≈ 0: a
+// point) and then multiplied by the view's weight. The 2N×4 system A is solved
+// in double precision as the eigenvector of AᵀA's smallest eigenvalue (a 4×4
+// symmetric Jacobi solve: the same least-squares answer as A's SVD, without
+// allocation or OpenCV). nullopt for fewer than 2 usable views, a degenerate solution (w ≈ 0: a
 // point at infinity, e.g. parallel rays), a point behind any used camera, or a
 // used view with a non-finite weight, projection or pixel.
 // Asserts observations.size() <= kMaxTriangulationViews.

@@ -70,6 +70,17 @@ TEST(TriangulateDlt, RecoversAKnownPointExactlyFrom2And3And5Views) {
   }
 }
 
+TEST(TriangulateDlt, RecoversAPointFromANarrowBaseline) {
+  // Two cameras 10 cm apart, 3 m from the point: poorly conditioned, still exact
+  // to well under a micrometre (AᵀA squares the condition number).
+  const glm::dvec3 truth(0.05, 1.1, 0.0);
+  const std::vector<glm::dmat3x4> cams = {look_at({-0.05, 1.2, 3.0}, {0.0, 1.0, 0.0}),
+                                          look_at({0.05, 1.2, 3.0}, {0.0, 1.0, 0.0})};
+  auto t = triangulate_dlt(observe(cams, truth));
+  ASSERT_TRUE(t.has_value());
+  EXPECT_LT(glm::length(t->point - truth), 1e-9);
+}
+
 TEST(TriangulateDlt, HalfPixelNoiseGivesMillimetreErrors) {
   std::mt19937 rng(1234);
   std::normal_distribution<double> noise(0.0, 0.5);
