@@ -65,7 +65,8 @@ struct RawBvh {
 // CHANNELS n ...), then MOTION, "Frames:", "Frame Time:" and one line of
 // values per frame. Keywords are case-sensitive; any whitespace and CRLF are
 // fine. Errors name "source:line:" and what was expected; a frame with the
-// wrong number of values names the frame. Every count is capped (kMaxBvh...).
+// wrong number of values names the frame (counted from 0, as body_frame() does).
+// Every count is capped (kMaxBvh...). Only one ROOT per file: a second is refused.
 Expected<RawBvh> parse_bvh(std::string_view text, std::string_view source);
 
 struct BvhOptions {
@@ -102,7 +103,8 @@ class BvhClip {
 
   // The frame as body joints: timestamp_us = frame × frame time; mapped joints
   // confidence 1, unmapped 0; facing = the head's world rotation applied to +Z
-  // when a head is mapped. No allocation.
+  // when a head is mapped (BVH rest poses face +Z, so a head at rest faces +Z).
+  // No allocation.
   body::BodyFrame body_frame(int frame) const;
 
   // Which BVH joint (index into joint_names()) feeds `j`, if any.

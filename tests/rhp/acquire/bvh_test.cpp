@@ -176,6 +176,27 @@ TEST(BvhClip, ChannelOrdersComposeInTheOrderListed) {
   }
 }
 
+TEST(BvhClip, PositionChannelsMoveAnyJoint) {
+  // A child's position channels add to its offset before its rotation applies.
+  const std::string text =
+      with(with(kBase, "    OFFSET 0 1.7 0\n",
+                "    OFFSET 0 1.7 0\n    CHANNELS 4 Xposition Zposition Yrotation Yposition\n"),
+           "0 0 0\n1 2 3\n", "0 0 0 0 0 0 0\n1 2 3 0.5 -1 90 0.25\n");
+  auto clip = from_text(text);
+  ASSERT_TRUE(clip.ok()) << clip.error().message;
+  const auto p = positions(*clip, 1);
+  expect_near(p[0], {1, 2, 3}, 1e-5f, "root");
+  expect_near(p[1], {1.5f, 3.95f, 2}, 1e-5f, "root + (0.5, 1.7 + 0.25, -1)");
+  expect_near(p[2], {1.5f, 4.05f, 2}, 1e-5f, "end site: Ry90 leaves (0, 0.1, 0) alone");
+}
+
+TEST(BvhClipDeathTest, MisuseHitsTheAssert) {
+  const BvhClip clip = load("chain.bvh");
+  std::vector<glm::vec3> too_small(2);
+  EXPECT_DEATH(clip.joint_positions(0, too_small), "out must hold joint_count\\(\\) positions");
+  EXPECT_DEATH((void)clip.body_frame(2), "BvhClip: frame out of range");
+}
+
 TEST(BvhUnits, EachHeightBandGivesItsUnit) {
   struct Case {
     float height;
