@@ -303,6 +303,18 @@ TEST(BvhMapping, OtherSpellingsAndTheFirstCandidateWins) {
   EXPECT_EQ(mapped_name(*clip, Joint::right_hand), "R_Hand");
 }
 
+TEST(BvhMapping, ExporterPrefixesAreStripped) {
+  for (const std::string prefix :
+       {"mixamorig:", "mixamorig_", "Bip01 ", "Bip001 ", "Character1_", "Armature|"}) {
+    const std::string text = with(with(kBase, "ROOT Hips", "ROOT " + prefix + "hips"), "JOINT LeftArm",
+                                  "JOINT " + prefix + "LEFTHAND");
+    auto clip = from_text(text);
+    ASSERT_TRUE(clip.ok()) << prefix << ": " << clip.error().message;
+    EXPECT_EQ(mapped_name(*clip, Joint::torso), prefix + "hips") << prefix;
+    EXPECT_EQ(mapped_name(*clip, Joint::left_hand), prefix + "LEFTHAND") << prefix;
+  }
+}
+
 TEST(BvhMapping, MissingJointsAreReportedAndHaveNoConfidence) {
   const BvhClip clip = load("chain.bvh");
   const std::vector<Joint> all = {Joint::head,       Joint::torso,       Joint::left_hand, Joint::right_hand,
