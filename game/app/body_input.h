@@ -7,7 +7,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <functional>
+#include <glm/vec2.hpp>
 #include <memory>
 #include <string>
 #include <vector>

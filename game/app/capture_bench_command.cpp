@@ -305,11 +305,13 @@ int run_bandwidth_bench(const BandwidthBenchOptions& o) {
   std::int64_t tick = -1;
   std::vector<symbol::Symbol> pending;
   std::uint64_t symbol_bytes = 0, raw_bytes = 0, messages = 0, edge_count = 0;
+  std::vector<std::uint8_t> bytes;
   auto flush = [&] {
     if (pending.empty()) return;
     for (std::size_t at = 0; at < pending.size(); at += symbol::kMaxSymbolsPerMessage) {
       const std::size_t n = std::min(symbol::kMaxSymbolsPerMessage, pending.size() - at);
-      BinaryWriter w;
+      bytes.clear();
+      BinaryWriter w(bytes);
       symbol::encode_symbols(std::span<const symbol::Symbol>(pending.data() + at, n), w);
       symbol_bytes += w.size();
       ++messages;

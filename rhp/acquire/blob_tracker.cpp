@@ -10,6 +10,9 @@ namespace rhp::acquire {
 
 namespace {
 
+// The whites of the eyes: bright and nearly colourless.
+constexpr int kEyeWhiteMinValue = 150, kEyeWhiteMaxSaturation = 60;
+
 constexpr std::array<std::string_view, kBlobClassCount> kClassNames = {"skin", "shirt", "trousers", "shoes"};
 
 cv::Mat wrap(const ImageView& image) {
@@ -228,6 +231,10 @@ Status BlobTracker::detect(const ImageView& image, std::string_view source, Came
       cv::drawContours(s.filled, s.skin_contours, k, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
                        cv::Point(-roi.x, -roi.y));
       cv::bitwise_not(skin_mask(roi), s.tmp);
+      cv::bitwise_and(s.filled, s.tmp, s.filled);
+      // Only the whites of the eyes: shadows under the chin and nose are holes
+      // in the skin too, and would pull the face toward a camera below it.
+      cv::inRange(s.hsv(roi), cv::Scalar(0, 0, kEyeWhiteMinValue), cv::Scalar(179, kEyeWhiteMaxSaturation, 255), s.tmp);
       cv::bitwise_and(s.filled, s.tmp, s.filled);
       const cv::Moments m = cv::moments(s.filled, true);
       if (m.m00 > 0.0) {

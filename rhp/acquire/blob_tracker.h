@@ -77,8 +77,9 @@ struct CameraBlobs {
   // The thickest point of the largest shirt / trousers blob (torso / hips), when found.
   bool has_torso_core = false, has_hips_core = false;
   glm::vec2 torso_core{0.0f}, hips_core{0.0f};
-  // Per skin blob: the centroid of the non-skin holes in it (eyes, pupils) and
-  // their area; area 0 when the blob has none (a hand, the back of the head).
+  // Per skin blob: the centroid of the whites of the eyes inside its outline
+  // (bright, colourless holes in the skin) and their area; area 0 when the blob
+  // has none (a hand, the back of the head).
   std::array<glm::vec2, kMaxBlobsPerClass> face_features{};
   std::array<float, kMaxBlobsPerClass> face_feature_area{};
 

@@ -24,7 +24,13 @@ constexpr double kHipDown = 0.05, kHipOut = 0.09;          // from the hips poin
 constexpr double kHandCentre = 0.07;                       // wrist → centre of the hand
 constexpr double kAnkleUp = 0.025;                         // centre of the shoe → ankle
 constexpr double kHeadWidth = 0.17;                        // the head blob's width
-constexpr double kFaceDepth = 0.085;                       // head centre → the face features
+// The face features (eyes and pupils) sit a little below the head's centre and
+// in front of it; the skin blob's centroid sits below the centre, pulled down by
+// the neck; the shirt's thickest point is above the chest.
+constexpr double kFaceForward = 0.075, kFaceDown = 0.02, kEyeApart = 0.03;
+constexpr double kEyeVisibleCos = 0.6;  // the whites barely stand out: seen up to about 53° off axis
+constexpr double kHeadBlobBelowCentre = 0.025;
+constexpr double kTorsoCoreAboveChest = 0.05;
 constexpr double kHeadCentreOfHeight = 1.63 / 1.7;         // head centre height / body height
 
 constexpr std::int64_t kLostAfterUs = 500'000;
@@ -311,6 +317,12 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
     Track& tr = s.tracks[static_cast<std::size_t>(p)];
     if (measured) {
       glm::dvec3 x = *measured;
+      // From where the blobs are to the points the rig reports (rest_point).
+      if (point == RigPoint::head) x.y += kHeadBlobBelowCentre * s.body.scale();
+      if (point == RigPoint::torso) x.y -= kTorsoCoreAboveChest * s.body.scale();
+      // Shoes stand on the floor, not below it.
+      if (point == RigPoint::left_foot || point == RigPoint::right_foot)
+        x.y = std::max(x.y, rest_point(point, s.body).y * 0.5);
       if (s.options.filter_joints) x = tr.filter.filter(x, t_us);
       if (tr.tracked && t_us > tr.seen_us) {
         const double dt = static_cast<double>(t_us - tr.seen_us) * 1e-6;
@@ -333,23 +345,36 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
   for (int i = 0; i < n; ++i) face_views += s.face_px[static_cast<std::size_t>(i)] ? 1 : 0;
   std::optional<glm::dvec3> facing;
   if (face_views > 0 && s.tracks[static_cast<int>(RigPoint::head)].tracked) {
-    const double r = kFaceDepth * s.body.scale();
+    // Each eye sits on the front of the head; a camera sees the whites of the
+    // eyes that face it, so a turned head shows one eye to a side camera and
+    // the centroid moves less than the face does.
+    const double sc = s.body.scale();
+    const std::array<glm::dvec3, 2> eyes = {glm::dvec3(kEyeApart * sc, -kFaceDown * sc, kFaceForward * sc),
+                                            glm::dvec3(-kEyeApart * sc, -kFaceDown * sc, kFaceForward * sc)};
     auto cost = [&](double yaw) {
-      const glm::dvec3 f(std::sin(yaw), 0.0, std::cos(yaw));
+      const double cy = std::cos(yaw), sy = std::sin(yaw);
+      const auto turn = [&](glm::dvec3 v) { return glm::dvec3(v.x * cy + v.z * sy, v.y, -v.x * sy + v.z * cy); };
       double c = 0.0;
       for (int i = 0; i < n; ++i) {
         const auto ci = static_cast<std::size_t>(i);
-        const glm::dvec3 to_cam = glm::normalize(s.centres[ci] - head);
-        if (s.face_px[ci]) {
-          const auto e = project(s.cameras[ci], head + f * r);
-          c += e ? dist2(*e, *s.face_px[ci]) : 1e6;
-          // The features are only visible from the front half.
-          if (glm::dot(f, to_cam) < 0.0) c += 1e4;
-        } else if (s.head_without_face[ci] && glm::dot(f, to_cam) > 0.5) {
-          c += 400.0;  // a camera the face would be turned to sees none of it
+        if (!s.face_px[ci]) continue;
+        glm::dvec3 sum(0.0);
+        int visible = 0;
+        for (const glm::dvec3& e : eyes) {
+          const glm::dvec3 at = head + turn(e);
+          const glm::dvec3 normal = glm::normalize(turn(glm::dvec3(e.x, 0.0, e.z)));
+          if (glm::dot(normal, glm::normalize(s.centres[ci] - at)) > kEyeVisibleCos) {
+            sum += at;
+            ++visible;
+          }
         }
-      }
-      return c;
+        if (visible == 0) {
+          c += 1e5;  // this camera sees eyes, so the face cannot be turned away from it
+          continue;
+        }
+        const auto px = project(s.cameras[ci], sum / static_cast<double>(visible));
+        c += px ? dist2(*px, *s.face_px[ci]) : 1e6;
+      }      return c;
     };
     constexpr double kDeg = std::numbers::pi / 180.0;
     double best_yaw = 0.0, best = std::numeric_limits<double>::infinity();

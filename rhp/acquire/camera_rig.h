@@ -43,7 +43,7 @@ struct RigOptions {
   // The first frames (and after a loss) search the whole image.
   double acquire_gate_px = 400.0;
   // A triangulated joint whose views disagree by more than this is refit without the worst view.
-  double outlier_px = 6.0;
+  double outlier_px = 4.0;
   OneEuroFilter::Params filter{1.5, 0.3, 1.0};
   bool filter_joints = true;
 };

@@ -21,7 +21,7 @@ void Symbolizer::filter(const Recognized& r, std::vector<Recognized>& out) {
       ++withheld_;
       return;
     }
-    held_.push_back(Held{r.symbol, *sent});
+    (void)held_.push_back(Held{r.symbol, *sent});
     Recognized o = r;
     o.symbol = *sent;
     out.push_back(o);

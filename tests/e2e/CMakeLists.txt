@@ -160,3 +160,29 @@ add_test(NAME e2e.bench_net_json COMMAND rhp bench net --participants 3 --second
 set_tests_properties(e2e.bench_net_json PROPERTIES
   PASS_REGULAR_EXPRESSION "\\{\"benchmark\":\"net\",\"phase\":\"play\",.*\"participants\":3,.*\"host_wire_out_bps_per_participant\":[1-9][0-9.]*,.*\"command_delay_ms_median\":[0-9.]+.*\n\\{\"benchmark\":\"net\",\"phase\":\"idle\""
   FAIL_REGULAR_EXPRESSION "RHP_ASSERT")
+
+# Acquisition and symbolization as a user runs them: the scripted performer
+# written out by `rhp capture-sim` and read back by `rhp symbolize` (from BVH;
+# from two rendered, calibrated video files), and a headless game whose P1 is
+# a BVH after a broken camera in the input chain was left out.
+set(acq_dir ${CMAKE_CURRENT_SOURCE_DIR}/acquire)
+set(acq_work ${CMAKE_CURRENT_BINARY_DIR}/acquire)
+add_test(NAME e2e.symbolize_bvh COMMAND bash ${acq_dir}/symbolize.sh $<TARGET_FILE:rhp> ${acq_work}/bvh bvh)
+set_tests_properties(e2e.symbolize_bvh PROPERTIES PASS_REGULAR_EXPRESSION "ok: seated situation"
+                     FAIL_REGULAR_EXPRESSION "FAIL|RHP_ASSERT")
+add_test(NAME e2e.play_body_input_fallback COMMAND bash ${acq_dir}/symbolize.sh $<TARGET_FILE:rhp> ${acq_work}/play play)
+set_tests_properties(e2e.play_body_input_fallback PROPERTIES PASS_REGULAR_EXPRESSION "ok: the game ran"
+                     FAIL_REGULAR_EXPRESSION "FAIL|RHP_ASSERT")
+add_test(NAME e2e.symbolize_video
+         COMMAND ${CMAKE_COMMAND} -E env
+                 "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/game/render/lsan.supp:print_suppressions=0"
+                 ${RHP_FLOCK} /tmp/rhp-render-xvfb.lock ${RHP_XVFB_RUN} -a -s "-screen 0 1280x720x24 -noreset"
+                 bash ${acq_dir}/symbolize.sh $<TARGET_FILE:rhp> ${acq_work}/video video)
+set_tests_properties(e2e.symbolize_video PROPERTIES PASS_REGULAR_EXPRESSION "ok: all 6 scripted symbols"
+                     FAIL_REGULAR_EXPRESSION "FAIL|RHP_ASSERT")
+add_test(NAME e2e.bench_bandwidth_json COMMAND rhp bench bandwidth --json)
+set_tests_properties(e2e.bench_bandwidth_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "^\\{\"benchmark\":\"bandwidth\",.*\"symbol_bytes_per_s\":[1-9][0-9.]*,\"raw_bytes_per_s\":5400\\.0,\"ratio\":0\\.0[0-9]+"
+  FAIL_REGULAR_EXPRESSION "RHP_ASSERT")
+add_test(NAME e2e.symbolize_bad_bvh COMMAND rhp symbolize ${PROJECT_SOURCE_DIR}/README.md --json)
+set_tests_properties(e2e.symbolize_bad_bvh PROPERTIES PASS_REGULAR_EXPRESSION "README.md:1: ")
