@@ -1,0 +1,240 @@
+#include "rhp/acquire/camera_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/mat4x4.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include "rhp/acquire/opencv_bridge.h"
+
+namespace rhp::acquire {
+
+namespace {
+
+// Rotations written by hand or by other tools carry rounding; 1e-6 lets through
+// a matrix printed with ~7 significant digits and refuses anything that is
+// visibly not a rotation (a scale, a shear, a mirror).
+constexpr double kRotationTolerance = 1e-6;
+
+std::string where(const std::string& path, std::size_t index, const char* key) {
+  return path + ": camera " + std::to_string(index) + ": '" + key + "'";
+}
+
+// A matrix node as CV_64F, or an error naming the file, camera and key.
+Expected<cv::Mat> read_matrix(const cv::FileNode& cam, const std::string& path, std::size_t index,
+                              const char* key) {
+  const cv::FileNode node = cam[key];
+  if (node.empty()) return fail(where(path, index, key) + ": missing key");
+  if (!node.isMap()) return fail(where(path, index, key) + ": not an !!opencv-matrix");
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception& e) {
+    return fail(where(path, index, key) + ": unreadable matrix: " + detail::cv_message(e));
+  }
+  if (m.empty() || m.channels() != 1)
+    return fail(where(path, index, key) + ": empty or multi-channel matrix");
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  for (int r = 0; r < d.rows; ++r)
+    for (int c = 0; c < d.cols; ++c)
+      if (!std::isfinite(d.at<double>(r, c))) return fail(where(path, index, key) + ": non-finite entry");
+  return d;
+}
+
+std::string size_text(const cv::Mat& m) { return std::to_string(m.rows) + "x" + std::to_string(m.cols); }
+
+bool is_vector3(const cv::Mat& m) { return (m.rows == 3 && m.cols == 1) || (m.rows == 1 && m.cols == 3); }
+
+Expected<int> read_int(const cv::FileNode& cam, const std::string& path, std::size_t index, const char* key) {
+  const cv::FileNode node = cam[key];
+  if (node.empty()) return fail(where(path, index, key) + ": missing key");
+  if (!node.isInt()) return fail(where(path, index, key) + ": not an integer");
+  return static_cast<int>(node);
+}
+
+Expected<CameraModel> read_camera(const cv::FileNode& cam, const std::string& path, std::size_t index) {
+  if (!cam.isMap()) return fail(path + ": camera " + std::to_string(index) + ": not a map");
+  CameraModel c;
+  const cv::FileNode name = cam["name"];
+  if (name.empty()) return fail(where(path, index, "name") + ": missing key");
+  if (!name.isString()) return fail(where(path, index, "name") + ": not a string");
+  c.name = static_cast<std::string>(name);
+
+  auto width = read_int(cam, path, index, "image_width");
+  if (!width) return width.error();
+  auto height = read_int(cam, path, index, "image_height");
+  if (!height) return height.error();
+  if (*width <= 0 || *height <= 0)
+    return fail(where(path, index, "image_width") + ": image size " + std::to_string(*width) + "x" +
+                std::to_string(*height) + " is not positive");
+  c.width = *width;
+  c.height = *height;
+
+  auto k = read_matrix(cam, path, index, "camera_matrix");
+  if (!k) return k.error();
+  if (k->rows != 3 || k->cols != 3)
+    return fail(where(path, index, "camera_matrix") + ": is " + size_text(*k) + ", want 3x3");
+  c.fx = k->at<double>(0, 0);
+  c.fy = k->at<double>(1, 1);
+  c.cx = k->at<double>(0, 2);
+  c.cy = k->at<double>(1, 2);
+  if (!(c.fx > 0) || !(c.fy > 0))
+    return fail(where(path, index, "camera_matrix") + ": focal length fx=" + std::to_string(c.fx) +
+                " fy=" + std::to_string(c.fy) + " is not positive");
+
+  auto d = read_matrix(cam, path, index, "distortion_coefficients");
+  if (!d) return d.error();
+  const int n = static_cast<int>(d->total());
+  if ((d->rows != 1 && d->cols != 1) || (n != 4 && n != 5))
+    return fail(where(path, index, "distortion_coefficients") + ": is " + size_text(*d) +
+                ", want 1x5 or 5x1 (k1 k2 p1 p2 k3) or 4 terms");
+  for (int i = 0; i < n; ++i) c.distortion[static_cast<std::size_t>(i)] = d->ptr<double>(0)[i];
+
+  auto r = read_matrix(cam, path, index, "rotation");
+  if (!r) return r.error();
+  cv::Mat rot;
+  if (r->rows == 3 && r->cols == 3) {
+    rot = *r;
+  } else if (is_vector3(*r)) {
+    cv::Rodrigues(*r, rot);
+  } else {
+    return fail(where(path, index, "rotation") + ": is " + size_text(*r) +
+                ", want 3x3 or a 3x1 / 1x3 Rodrigues vector");
+  }
+  const cv::Mat err = rot.t() * rot - cv::Mat::eye(3, 3, CV_64F);
+  const double det = cv::determinant(rot);
+  if (cv::norm(err, cv::NORM_INF) > kRotationTolerance || std::abs(det - 1.0) > kRotationTolerance)
+    return fail(where(path, index, "rotation") + ": not a rotation (det " + std::to_string(det) +
+                ", |RᵀR − I| " + std::to_string(cv::norm(err, cv::NORM_INF)) + ")");
+  c.rotation = detail::to_glm3(rot);
+
+  auto t = read_matrix(cam, path, index, "translation");
+  if (!t) return t.error();
+  if (!is_vector3(*t))
+    return fail(where(path, index, "translation") + ": is " + size_text(*t) + ", want 3x1");
+  c.translation = detail::to_glm_vec3(*t);
+
+  const cv::FileNode rms = cam["reprojection_error"];
+  if (rms.empty()) return fail(where(path, index, "reprojection_error") + ": missing key");
+  if (!rms.isReal() && !rms.isInt()) return fail(where(path, index, "reprojection_error") + ": not a number");
+  c.reprojection_error_px = static_cast<double>(rms);
+  return c;
+}
+
+}  // namespace
+
+std::optional<glm::dvec2> project(const CameraModel& c, glm::dvec3 world) {
+  const glm::dvec3 p = c.rotation * world + c.translation;
+  if (p.z <= 1e-9) return std::nullopt;
+  const double x = p.x / p.z, y = p.y / p.z;
+  const double r2 = x * x + y * y;
+  const auto& d = c.distortion;  // k1 k2 p1 p2 k3, as cv::projectPoints applies them
+  const double radial = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
+  const double xd = x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x);
+  const double yd = y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y;
+  return glm::dvec2(c.fx * xd + c.cx, c.fy * yd + c.cy);
+}
+
+glm::dvec3 camera_centre(const CameraModel& c) { return -(glm::transpose(c.rotation) * c.translation); }
+
+glm::dmat3x4 projection_matrix(const CameraModel& c) {
+  const glm::dmat3 k(c.fx, 0, 0, 0, c.fy, 0, c.cx, c.cy, 1);  // column-major
+  const glm::dmat3 kr = k * c.rotation;
+  const glm::dvec3 kt = k * c.translation;
+  glm::dmat3x4 p(0.0);
+  for (int row = 0; row < 3; ++row) p[row] = glm::dvec4(kr[0][row], kr[1][row], kr[2][row], kt[row]);
+  return p;
+}
+
+glm::dvec2 undistort_pixel(const CameraModel& c, glm::dvec2 pixel) {
+  const bool distorted =
+      std::any_of(c.distortion.begin(), c.distortion.end(), [](double v) { return v != 0; });
+  if (!distorted) return pixel;
+  const cv::Mat k = detail::camera_matrix(c);
+  cv::Mat src(1, 1, CV_64FC2), dst;
+  src.at<cv::Vec2d>(0, 0) = cv::Vec2d(pixel.x, pixel.y);
+  cv::undistortPoints(src, dst, k, detail::distortion(c), cv::noArray(), k);
+  const cv::Vec2d out = dst.at<cv::Vec2d>(0, 0);
+  return {out[0], out[1]};
+}
+
+CameraModel camera_from_look_at(std::string name, int width, int height, double fov_y_degrees, glm::dvec3 eye,
+                                glm::dvec3 target, glm::dvec3 up) {
+  RHP_ASSERT(width > 0 && height > 0, "camera_from_look_at: image size must be positive");
+  RHP_ASSERT(fov_y_degrees > 0 && fov_y_degrees < 180, "camera_from_look_at: fov_y must be in (0, 180)");
+  CameraModel c;
+  c.name = std::move(name);
+  c.width = width;
+  c.height = height;
+  // glm::perspective scales y by 1 / tan(fov / 2) onto NDC [-1, 1] = height / 2
+  // pixels; x gets the same factor divided by the aspect, so pixels are square.
+  c.fy = (height / 2.0) / std::tan(glm::radians(fov_y_degrees) / 2.0);
+  c.fx = c.fy;
+  c.cx = width / 2.0 - 0.5;
+  c.cy = height / 2.0 - 0.5;
+  const glm::dmat4 view = glm::lookAt(eye, target, up);
+  const glm::dmat3 flip(1, 0, 0, 0, -1, 0, 0, 0, -1);
+  c.rotation = flip * glm::dmat3(view);
+  c.translation = flip * glm::dvec3(view[3]);
+  return c;
+}
+
+Status save_cameras(const std::string& path, std::span<const CameraModel> cameras) {
+  if (cameras.size() > kMaxCameras)
+    return fail(path + ": " + std::to_string(cameras.size()) + " cameras, at most " +
+                std::to_string(kMaxCameras) + " in a rig");
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) return fail(path + ": cannot open for writing");
+    fs << "cameras"
+       << "[";
+    for (const CameraModel& c : cameras) {
+      fs << "{";
+      fs << "name" << c.name;
+      fs << "image_width" << c.width << "image_height" << c.height;
+      fs << "camera_matrix" << detail::camera_matrix(c);
+      fs << "distortion_coefficients" << detail::distortion(c);
+      fs << "rotation" << detail::to_cv(c.rotation);
+      fs << "translation" << detail::to_cv(c.translation);
+      fs << "reprojection_error" << c.reprojection_error_px;
+      fs << "}";
+    }
+    fs << "]";
+    fs.release();
+  } catch (const cv::Exception& e) {
+    return fail(path + ": writing the rig failed: " + detail::cv_message(e));
+  }
+  return {};
+}
+
+Expected<std::vector<CameraModel>> load_cameras(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return fail(path + ": no such file");
+  std::vector<CameraModel> out;
+  try {
+    cv::FileStorage fs;
+    if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
+      return fail(path + ": cannot open as YAML");
+    const cv::FileNode cams = fs["cameras"];
+    if (cams.empty()) return fail(path + ": missing key 'cameras' (a sequence of cameras)");
+    if (!cams.isSeq()) return fail(path + ": 'cameras' is not a sequence");
+    if (cams.size() > kMaxCameras)
+      return fail(path + ": 'cameras' has " + std::to_string(cams.size()) + " entries, at most " +
+                  std::to_string(kMaxCameras) + " in a rig");
+    if (cams.size() == 0) return fail(path + ": 'cameras' is empty");
+    for (std::size_t i = 0; i < cams.size(); ++i) {
+      auto c = read_camera(cams[static_cast<int>(i)], path, i);
+      if (!c) return c.error();
+      out.push_back(std::move(*c));
+    }
+  } catch (const cv::Exception& e) {
+    return fail(path + ": not a rig file OpenCV can parse as YAML: " + detail::cv_message(e));
+  }
+  return out;
+}
+
+}  // namespace rhp::acquire
