@@ -141,4 +141,22 @@ struct NetBenchOptions {
 };
 int run_net_bench(const NetBenchOptions& o);
 
+// `rhp calibrate` (calibrate_command.cpp): one camera's intrinsics from views
+// of a printed board, optionally its place in the rig from one view of the board
+// lying at the world origin, written to a rig file (rhp/acquire/camera_model.h).
+struct CalibrateOptions {
+  std::string board = "chessboard";  // or "charuco"
+  std::string squares = "9x6";       // SQUARES along x and y (a 9x6 chessboard has 8x5 inner corners)
+  double square_mm = 30.0;
+  double marker_mm = 22.0;       // charuco: the marker's side
+  int dictionary = 0;            // charuco: OpenCV's predefined dictionary number (0: DICT_4X4_50)
+  std::string images;            // a directory (every .png/.jpg/.jpeg/.bmp/.tif in it) or a glob pattern
+  std::string world_pose_image;  // optional: the board on the floor at the world origin (see the .cpp)
+  std::string name = "cam0";     // the camera's name in the rig file
+  int synthetic = 0;             // > 0: calibrate N rendered views of a virtual camera instead of images
+  std::uint64_t seed = 1;        // synthetic: pixel noise seed
+  std::string out = "cameras.yaml";
+};
+int run_calibrate(const CalibrateOptions& o);
+
 }  // namespace rhp::app

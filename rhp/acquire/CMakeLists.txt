@@ -1,6 +1,6 @@
 # rhp::acquire — sources of BodyFrames (camera rig, BVH, VMC) and the HID
 # gamepad. OpenCV, liblo and hidapi come from Debian's packages.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio objdetect aruco)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio objdetect aruco)
 pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 rhp_module(acquire

@@ -7,6 +7,7 @@
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "rhp/acquire/opencv_bridge.h"
@@ -190,6 +191,20 @@ Expected<BoardView> detect_board(const BoardSpec& board, const ImageView& image,
     return fail(src + ": OpenCV failed while detecting the board: " + detail::cv_message(e));
   }
   return view;
+}
+
+Expected<BoardView> detect_board_in_file(const BoardSpec& board, const std::string& path) {
+  cv::Mat gray;
+  try {
+    gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    return fail(path + ": cannot read the image: " + detail::cv_message(e));
+  }
+  if (gray.empty()) return fail(path + ": missing, unreadable or not an image");
+  if (!gray.isContinuous()) gray = gray.clone();
+  const ImageView view{gray.cols, gray.rows, 1, static_cast<std::size_t>(gray.cols),
+                       std::span<const std::uint8_t>(gray.data, gray.total())};
+  return detect_board(board, view, path);
 }
 
 Expected<CalibrationResult> calibrate_intrinsics(const BoardSpec& board, std::span<const BoardView> views,

@@ -67,6 +67,10 @@ struct BoardView {
 // board not found.
 Expected<BoardView> detect_board(const BoardSpec& board, const ImageView& image, std::string_view source);
 
+// detect_board on an image file (PNG, JPEG, ... anything cv::imread reads),
+// loaded as gray. Errors name the file: unreadable, not an image, no board.
+Expected<BoardView> detect_board_in_file(const BoardSpec& board, const std::string& path);
+
 struct CalibrationResult {
   CameraModel camera;                       // intrinsics and distortion; rotation/translation identity
   double rms_px = 0;                        // overall RMS reprojection error

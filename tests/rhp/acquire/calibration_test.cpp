@@ -119,6 +119,12 @@ TEST(DetectBoard, RefusesABadImageViewAndBoardSpec) {
   EXPECT_THAT(c.error().message, HasSubstr("cam1: 2 channels, want 1 (gray) or 3 (BGR)"));
 }
 
+TEST(DetectBoard, RefusesAFileThatIsNotAnImage) {
+  auto v = detect_board_in_file(chessboard(), "/nonexistent/view.png");
+  ASSERT_FALSE(v.ok());
+  EXPECT_THAT(v.error().message, HasSubstr("/nonexistent/view.png: missing, unreadable or not an image"));
+}
+
 TEST(DetectBoard, FindsChArUcoCornersWithTheirIds) {
   const CameraModel cam = virtual_camera();
   const BoardSpec board = charuco();
