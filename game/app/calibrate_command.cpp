@@ -69,13 +69,13 @@ Expected<std::vector<std::string>> image_files(const std::string& where) {
   if (std::filesystem::is_directory(where, ec)) {
     for (const auto& e : std::filesystem::directory_iterator(where, ec))
       if (e.is_regular_file(ec) && is_image_name(e.path())) files.push_back(e.path().string());
+    if (ec) return fail("--images " + where + ": " + ec.message());
   } else {
     glob_t g{};
     if (::glob(where.c_str(), 0, nullptr, &g) == 0)
       for (std::size_t i = 0; i < g.gl_pathc; ++i) files.emplace_back(g.gl_pathv[i]);
     ::globfree(&g);
   }
-  if (ec) return fail("--images " + where + ": " + ec.message());
   std::sort(files.begin(), files.end());
   if (files.empty()) return fail("--images " + where + ": no image files there");
   if (files.size() > acq::kMaxViews)
@@ -120,6 +120,18 @@ int run_synthetic(const CalibrateOptions& o, const acq::BoardSpec& board) {
     const std::vector<std::uint8_t> pixels =
         acq::render_board_view(board, truth, poses[static_cast<std::size_t>(i)], ro);
     const acq::ImageView image{truth.width, truth.height, 1, static_cast<std::size_t>(truth.width), pixels};
+    if (!o.write_images.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "view_%03d.png", i);
+      const std::string path = (std::filesystem::path(o.write_images) / name).string();
+      std::error_code ec;
+      std::filesystem::create_directories(o.write_images, ec);
+      const Status w = acq::write_image(path, image);
+      if (!w.ok()) {
+        std::fprintf(stderr, "rhp calibrate: %s\n", w.error().message.c_str());
+        return 1;
+      }
+    }
     auto v = acq::detect_board(board, image, "synthetic " + std::to_string(i));
     if (!v.ok()) {
       std::printf("skipped: %s\n", v.error().message.c_str());

@@ -155,6 +155,7 @@ struct CalibrateOptions {
   std::string name = "cam0";     // the camera's name in the rig file
   int synthetic = 0;             // > 0: calibrate N rendered views of a virtual camera instead of images
   std::uint64_t seed = 1;        // synthetic: pixel noise seed
+  std::string write_images;      // synthetic: also write the views here as PNGs (for trying --images)
   std::string out = "cameras.yaml";
 };
 int run_calibrate(const CalibrateOptions& o);

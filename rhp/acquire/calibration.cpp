@@ -207,6 +207,20 @@ Expected<BoardView> detect_board_in_file(const BoardSpec& board, const std::stri
   return detect_board(board, view, path);
 }
 
+Status write_image(const std::string& path, const ImageView& image) {
+  auto gray = gray_of(image, path);  // validates the view; BGR is written as it is
+  if (!gray) return gray.error();
+  try {
+    const cv::Mat view(image.height, image.width, CV_8UC(image.channels),
+                       const_cast<std::uint8_t*>(image.pixels.data()), image.stride);
+    if (!cv::imwrite(path, view))
+      return fail(path + ": cv::imwrite failed (unknown extension or unwritable)");
+  } catch (const cv::Exception& e) {
+    return fail(path + ": cannot write the image: " + detail::cv_message(e));
+  }
+  return {};
+}
+
 Expected<CalibrationResult> calibrate_intrinsics(const BoardSpec& board, std::span<const BoardView> views,
                                                  int width, int height) {
   if (auto e = spec_error(board); !e.empty()) return fail("calibration: " + e);

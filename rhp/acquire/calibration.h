@@ -71,6 +71,10 @@ Expected<BoardView> detect_board(const BoardSpec& board, const ImageView& image,
 // loaded as gray. Errors name the file: unreadable, not an image, no board.
 Expected<BoardView> detect_board_in_file(const BoardSpec& board, const std::string& path);
 
+// Writes an 8-bit gray or BGR image (format from the extension, e.g. .png) with
+// cv::imwrite: how `rhp calibrate --synthetic --write-images` leaves its views.
+Status write_image(const std::string& path, const ImageView& image);
+
 struct CalibrationResult {
   CameraModel camera;                       // intrinsics and distortion; rotation/translation identity
   double rms_px = 0;                        // overall RMS reprojection error

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat4x4.hpp>
+#include <iterator>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
@@ -18,6 +20,18 @@ namespace {
 // a matrix printed with ~7 significant digits and refuses anything that is
 // visibly not a rotation (a scale, a shear, a mirror).
 constexpr double kRotationTolerance = 1e-6;
+
+// Names go into logs, the HUD and back into YAML: keep them to a short run of
+// plain characters so every name survives a save and load unchanged.
+constexpr std::size_t kMaxNameLength = 64;
+
+bool valid_name(const std::string& name) {
+  if (name.empty() || name.size() > kMaxNameLength) return false;
+  return std::all_of(name.begin(), name.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+           ch == '-' || ch == '.' || ch == ' ';
+  });
+}
 
 std::string where(const std::string& path, std::size_t index, const char* key) {
   return path + ": camera " + std::to_string(index) + ": '" + key + "'";
@@ -63,6 +77,9 @@ Expected<CameraModel> read_camera(const cv::FileNode& cam, const std::string& pa
   if (name.empty()) return fail(where(path, index, "name") + ": missing key");
   if (!name.isString()) return fail(where(path, index, "name") + ": not a string");
   c.name = static_cast<std::string>(name);
+  if (!valid_name(c.name) || c.name.front() == ' ' || c.name.back() == ' ')
+    return fail(where(path, index, "name") + ": want 1.." + std::to_string(kMaxNameLength) +
+                " of A-Z a-z 0-9 _ - . and inner spaces");
 
   auto width = read_int(cam, path, index, "image_width");
   if (!width) return width.error();
@@ -187,6 +204,10 @@ Status save_cameras(const std::string& path, std::span<const CameraModel> camera
   if (cameras.size() > kMaxCameras)
     return fail(path + ": " + std::to_string(cameras.size()) + " cameras, at most " +
                 std::to_string(kMaxCameras) + " in a rig");
+  for (std::size_t i = 0; i < cameras.size(); ++i)
+    if (!valid_name(cameras[i].name) || cameras[i].name.front() == ' ' || cameras[i].name.back() == ' ')
+      return fail(path + ": camera " + std::to_string(i) + ": name '" + cameras[i].name + "' must be 1.." +
+                  std::to_string(kMaxNameLength) + " of A-Z a-z 0-9 _ - . and inner spaces");
   try {
     cv::FileStorage fs(path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) return fail(path + ": cannot open for writing");
@@ -211,13 +232,16 @@ Status save_cameras(const std::string& path, std::span<const CameraModel> camera
   return {};
 }
 
-Expected<std::vector<CameraModel>> load_cameras(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return fail(path + ": no such file");
+Expected<std::vector<CameraModel>> parse_cameras(std::string_view text, const std::string& path) {
+  if (text.size() > kMaxRigFileBytes)
+    return fail(path + ": " + std::to_string(text.size()) + " bytes, a rig file is at most " +
+                std::to_string(kMaxRigFileBytes));
   std::vector<CameraModel> out;
   try {
     cv::FileStorage fs;
-    if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
+    // MEMORY: `text` is the content; an empty buffer is not a document.
+    if (text.empty() || !fs.open(std::string(text), cv::FileStorage::READ | cv::FileStorage::MEMORY |
+                                                        cv::FileStorage::FORMAT_YAML))
       return fail(path + ": cannot open as YAML");
     const cv::FileNode cams = fs["cameras"];
     if (cams.empty()) return fail(path + ": missing key 'cameras' (a sequence of cameras)");
@@ -235,6 +259,20 @@ Expected<std::vector<CameraModel>> load_cameras(const std::string& path) {
     return fail(path + ": not a rig file OpenCV can parse as YAML: " + detail::cv_message(e));
   }
   return out;
+}
+
+Expected<std::vector<CameraModel>> load_cameras(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return fail(path + ": no such file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return fail(path + ": cannot read: " + ec.message());
+  if (size > kMaxRigFileBytes)
+    return fail(path + ": " + std::to_string(size) + " bytes, a rig file is at most " +
+                std::to_string(kMaxRigFileBytes));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(path + ": cannot open for reading");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_cameras(text, path);
 }
 
 }  // namespace rhp::acquire

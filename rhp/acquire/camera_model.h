@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rhp/core/expected.h"
@@ -20,6 +21,8 @@ namespace rhp::acquire {
 // A rig file naming more cameras than this is refused: the capture loop sizes
 // its per-camera buffers by it.
 inline constexpr std::size_t kMaxCameras = 8;
+// A rig file of 8 cameras is ~8 KiB; anything far larger is not one.
+inline constexpr std::size_t kMaxRigFileBytes = 1 << 20;
 
 // OpenCV conventions throughout, so numbers move to and from cv:: calls as they
 // are: pixel centres at integer coordinates (the top-left pixel's centre is
@@ -81,5 +84,8 @@ Status save_cameras(const std::string& path, std::span<const CameraModel> camera
 // kMaxCameras, a missing key, a matrix of the wrong size, a non-positive focal
 // length or image size, a rotation that is not one (orthonormal to 1e-6, det +1).
 Expected<std::vector<CameraModel>> load_cameras(const std::string& path);
+
+// load_cameras on the file's text already in memory; `path` names it in errors.
+Expected<std::vector<CameraModel>> parse_cameras(std::string_view text, const std::string& path);
 
 }  // namespace rhp::acquire

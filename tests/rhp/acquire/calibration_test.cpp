@@ -125,6 +125,19 @@ TEST(DetectBoard, RefusesAFileThatIsNotAnImage) {
   EXPECT_THAT(v.error().message, HasSubstr("/nonexistent/view.png: missing, unreadable or not an image"));
 }
 
+TEST(DetectBoard, FindsTheBoardInAWrittenPngFile) {
+  const CameraModel cam = virtual_camera();
+  const BoardSpec board = chessboard();
+  const auto pixels = render_board_view(board, cam, synthetic_board_poses(board, cam, 3)[2]);
+  const std::string path = ::testing::TempDir() + "rhp_calibration_view.png";
+  ASSERT_TRUE(write_image(path, view_of(pixels)).ok());
+  auto v = detect_board_in_file(board, path);
+  ASSERT_TRUE(v.ok()) << v.error().message;
+  EXPECT_EQ(v->source, path);
+  EXPECT_EQ(v->image_width, kWidth);
+  EXPECT_EQ(v->image_points.size(), 40u);
+}
+
 TEST(DetectBoard, FindsChArUcoCornersWithTheirIds) {
   const CameraModel cam = virtual_camera();
   const BoardSpec board = charuco();

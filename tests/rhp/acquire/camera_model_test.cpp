@@ -141,7 +141,7 @@ TEST(CameraRig, YamlRoundTripIsExact) {
   a.fx = 514.7126534128761;
   a.distortion = {-0.123456789012345, 0.0123, 1e-4, -3.3e-5, 0.000987654321};
   a.reprojection_error_px = 0.2137;
-  CameraModel b = camera_from_look_at("left side", 1280, 720, 62.5, {-2.2, 1.4, 0.7}, {0, 1, 0}, {0, 1, 0});
+  CameraModel b = camera_from_look_at("left-side 2", 1280, 720, 62.5, {-2.2, 1.4, 0.7}, {0, 1, 0}, {0, 1, 0});
   const std::vector<CameraModel> rig{a, b};
   const std::string path = temp_path("roundtrip.yaml");
   ASSERT_TRUE(save_cameras(path, rig).ok());
@@ -280,6 +280,20 @@ TEST(CameraRig, RefusesYamlWithoutCameras) {
   auto rig = load_cameras(path);
   ASSERT_FALSE(rig.ok());
   EXPECT_THAT(rig.error().message, HasSubstr("nocams.yaml: missing key 'cameras'"));
+}
+
+TEST(CameraRig, RefusesANameThatWouldNotSurviveARoundTrip) {
+  std::string text = rig_yaml(camera_yaml());
+  text.replace(text.find("\"cam\""), 5, "\"a:\\tb\"");
+  auto rig = load_cameras(write_file("badname.yaml", text));
+  ASSERT_FALSE(rig.ok());
+  EXPECT_THAT(rig.error().message, HasSubstr("badname.yaml: camera 0: 'name': want 1..64 of"));
+  CameraModel c = simple_camera();
+  c.name = "line\nbreak";
+  const std::vector<CameraModel> one{c};
+  const Status saved = save_cameras(temp_path("badname_out.yaml"), one);
+  ASSERT_FALSE(saved.ok());
+  EXPECT_THAT(saved.error().message, HasSubstr("camera 0: name 'line"));
 }
 
 TEST(CameraRig, RefusesAMissingFile) {
