@@ -294,6 +294,10 @@ Expected<CameraModel> locate_camera(const CameraModel& intrinsics, const BoardSp
     return fail(src + ": " + std::to_string(view.image_points.size()) + " corners, need at least " +
                 std::to_string(kMinCornersPerView));
   if (!is_rigid(board_to_world)) return fail(src + ": board_to_world is not a rigid transform");
+  if (board.kind == BoardSpec::Kind::chessboard && (board.squares_x + board.squares_y) % 2 == 0)
+    return fail(src + ": a " + std::to_string(board.squares_x) + "x" + std::to_string(board.squares_y) +
+                " chessboard looks the same turned by 180 degrees, so its pose is ambiguous: use an odd "
+                "sum of side counts (9x6) or a ChArUco board");
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
   for (std::size_t i = 0; i < view.image_points.size(); ++i) {

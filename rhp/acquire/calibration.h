@@ -92,7 +92,8 @@ Expected<CalibrationResult> calibrate_intrinsics(const BoardSpec& board, std::sp
 // a known pose (board frame → world; the rig's shared origin): solvePnP gives
 // board → camera, composed with the inverse of board_to_world. The returned
 // model is `intrinsics` with rotation, translation and reprojection_error_px
-// (RMS of this view) set.
+// (RMS of this view) set. Refuses a chessboard with squares_x + squares_y even
+// (its pose is ambiguous by 180°).
 Expected<CameraModel> locate_camera(const CameraModel& intrinsics, const BoardSpec& board,
                                     const BoardView& view, const glm::dmat4& board_to_world);
 

@@ -183,6 +183,8 @@ CameraModel camera_from_look_at(std::string name, int width, int height, double 
                                 glm::dvec3 target, glm::dvec3 up) {
   RHP_ASSERT(width > 0 && height > 0, "camera_from_look_at: image size must be positive");
   RHP_ASSERT(fov_y_degrees > 0 && fov_y_degrees < 180, "camera_from_look_at: fov_y must be in (0, 180)");
+  RHP_ASSERT(glm::length(glm::cross(target - eye, up)) > 1e-12,
+             "camera_from_look_at: eye == target, or up parallel to the view direction");
   CameraModel c;
   c.name = std::move(name);
   c.width = width;

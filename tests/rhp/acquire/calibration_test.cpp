@@ -246,5 +246,17 @@ TEST(LocateCamera, RefusesANonRigidBoardPose) {
               HasSubstr("locate virtual from x.png: board_to_world is not a rigid transform"));
 }
 
+TEST(LocateCamera, RefusesASymmetricChessboard) {
+  BoardView v;
+  v.source = "floor.png";
+  v.image_points.assign(8, glm::dvec2(1, 1));
+  v.board_points.assign(8, glm::dvec3(0));
+  BoardSpec board = chessboard();
+  board.squares_x = 8;  // 8 + 6 even: the same board turned 180°
+  auto r = locate_camera(virtual_camera(), board, v, glm::dmat4(1.0));
+  ASSERT_FALSE(r.ok());
+  EXPECT_THAT(r.error().message, HasSubstr("a 8x6 chessboard looks the same turned by 180 degrees"));
+}
+
 }  // namespace
 }  // namespace rhp::acquire
