@@ -1,7 +1,7 @@
 # The `rhp` command. Its subcommands are a library so tests can drive them
 # (render scenes, site assets) without going through a process; main.cpp only
 # dispatches.
-add_library(game_app STATIC alloc_counter.cpp asset_dir.cpp bench_command.cpp cli.cpp demo_command.cpp pack_command.cpp
+add_library(game_app STATIC alloc_counter.cpp asset_dir.cpp bench_command.cpp calibrate_command.cpp cli.cpp demo_command.cpp pack_command.cpp
   lockstep_game.cpp net_bench_command.cpp net_command.cpp play_command.cpp play_session.cpp play_window.cpp
   render_command.cpp render_scene.cpp sim_bench_command.cpp site_assets.cpp
   body_input.cpp capture_bench_command.cpp capture_loop.cpp symbolize_command.cpp vmc_listener.cpp)
