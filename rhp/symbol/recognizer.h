@@ -1,0 +1,208 @@
+// rhp::symbol — Recognizer: turns a person's BodyFrame stream into symbols with
+// start / release edges (paper 3.1: "pointing(P3)", "hands_up", ...). Every
+// gesture has separate enter / exit thresholds and hold times so noise near a
+// threshold does not flicker, and pointing can start early, before the arm is
+// fully extended. Results depend only on frame timestamps, never on a clock.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <span>
+#include <vector>
+
+#include "rhp/body/body_frame.h"
+#include "rhp/core/expected.h"
+#include "rhp/symbol/symbol.h"
+
+namespace rhp::symbol {
+
+// Where another participant appears to this person: a unit direction in the
+// site frame from the person's head (the site's view layout: their face on the
+// screen in front, or their seat in the room).
+struct ViewTarget {
+  ParticipantId participant = 0;
+  glm::vec3 direction{0.0f, 0.0f, 1.0f};
+};
+inline constexpr int kMaxViewTargets = kMaxParticipants;
+
+// Thresholds. Distances in metres, angles in degrees, times in milliseconds,
+// speeds in m/s. "enter" thresholds must be passed to start a symbol, the looser
+// "exit" thresholds to keep it; *_hold_ms is how long a condition must hold
+// before the edge is emitted.
+struct RecognizerOptions {
+  // Joints below this confidence do not count: a frame that needs them neither
+  // starts a symbol nor, for `grace_ms` after the last good frame, releases one.
+  float min_joint_confidence = 0.5f;
+  int grace_ms = 500;
+  int enter_hold_ms = 150;
+  int exit_hold_ms = 200;
+
+  // Body estimate. BodyFrame has no shoulders or hips: they are placed on the
+  // torso→head line (fraction of the way, negative = below the torso) and
+  // ± half a width along the body's lateral axis (from the knees, else +X).
+  float shoulder_height = 0.35f;
+  float shoulder_half_width_m = 0.18f;
+  float hip_height = -0.40f;
+  float hip_half_width_m = 0.15f;
+
+  // Pointing: the ray from the estimated shoulder through the hand.
+  bool early_pointing = true;
+  float pointing_early_extension = 0.60f;       // |shoulder→hand| / (upper + lower arm), early start
+  float pointing_full_extension = 0.90f;        // the same, start without early pointing
+  float pointing_exit_extension = 0.50f;        // kept while above this
+  float pointing_enter_elevation_deg = -40.0f;  // ray at least this far above horizontal
+  float pointing_exit_elevation_deg = -50.0f;
+  float pointing_enter_deg = 12.0f;             // a participant is the target within this angle
+  float pointing_exit_deg = 20.0f;              // the current target is kept within this angle...
+  float pointing_switch_margin_deg = 5.0f;      // ...unless another is nearer by this much
+  float pointing_direction_change_deg = 15.0f;  // pointing_toward restarts past this
+  // ViewTargets are taken to lie this far from the head, so the shoulder's ray
+  // is compared with the direction shoulder → target point (parallax-corrected).
+  float view_distance_m = 2.0f;
+  // The arm is "stable" when its smoothed direction stays within
+  // stable_spread_deg of the current one over the last stable_ms; "still" also
+  // needs the extension to vary less than still_extension_spread.
+  int stable_ms = 100;
+  float stable_spread_deg = 8.0f;
+  float still_extension_spread = 0.05f;
+  float direction_smoothing_ms = 40.0f;  // time constant of the direction filter
+
+  // A hand is above the head when hand.y - head.y exceeds these.
+  float hand_above_head_enter_m = 0.05f;
+  float hand_above_head_exit_m = -0.03f;
+
+  // Head turn: angle between facing and the body's rest forward.
+  float head_turn_enter_deg = 15.0f;
+  float head_turn_exit_deg = 10.0f;
+  float head_target_deg = 12.0f;       // a ViewTarget within this of the facing is the target
+  float head_turn_change_deg = 15.0f;  // head_turn_by restarts when yaw or pitch move this much
+
+  // Walking: torso ground-plane speed over walk_window_ms.
+  float walk_enter_m_s = 0.30f;
+  float walk_exit_m_s = 0.15f;
+  int walk_window_ms = 300;
+  int walk_hold_ms = 400;  // both to start and to release
+  // Restart walking when the receiver's dead reckoning (start position +
+  // velocity × time) is off by this much, or the velocity changes by this much.
+  float walk_restart_position_m = 0.30f;
+  float walk_restart_velocity_m_s = 0.20f;
+
+  // Folding arms: each hand within this of the opposite elbow, and in front of
+  // the torso by fold_front_m.
+  float fold_enter_m = 0.15f;
+  float fold_exit_m = 0.20f;
+  float fold_front_m = 0.03f;
+
+  // Hand to waist: hand within this of the estimated hip, elbow out to the
+  // side (lateral distance from the torso) by elbow_out_*.
+  float waist_enter_m = 0.12f;
+  float waist_exit_m = 0.17f;
+  float elbow_out_enter_m = 0.26f;
+  float elbow_out_exit_m = 0.22f;
+};
+
+struct Recognized {
+  Symbol symbol;
+  std::int64_t timestamp_us = 0;  // of the frame that decided the edge
+  // 0..1: the needed joints' lowest confidence times how far past the enter
+  // threshold the gesture was (half at the threshold, full at a clear margin).
+  // A release carries its start's confidence.
+  float confidence = 0.0f;
+};
+
+// Frames kept for the time windows (stability, walking speed). 256 frames cover
+// the longest default window (300 ms) up to 850 Hz; at higher rates the windows
+// shrink to what the history holds (stability then reads as not yet stable).
+inline constexpr int kRecognizerHistory = 256;
+
+class Recognizer {
+ public:
+  explicit Recognizer(RecognizerOptions options = {});
+
+  // Replaces the view layout. Refuses (and keeps the old layout) more than
+  // kMaxViewTargets targets, a participant id out of range or listed twice,
+  // and a direction that is zero or not finite; the message names the index.
+  Status set_view(std::span<const ViewTarget> targets);
+
+  // Consumes one frame and appends the edges it decides to `out` (releases
+  // before starts). Every start is followed later by exactly one release; a
+  // changed target or parameter is a release then a start. A frame whose
+  // timestamp is not after the previous one is ignored. Allocates nothing
+  // itself (only `out` may grow).
+  void on_frame(const body::BodyFrame& frame, std::vector<Recognized>& out);
+  // Releases every active symbol at `t_us` (source lost, situation changed)
+  // and forgets the history.
+  void release_all(std::int64_t t_us, std::vector<Recognized>& out);
+
+  const RecognizerOptions& options() const { return options_; }
+  // Frames ignored because their timestamp went backwards or repeated.
+  int ignored_frames() const { return ignored_frames_; }
+
+ private:
+  // One recognised gesture's state: inactive (maybe a candidate since
+  // `since_us`) or active with `symbol` (maybe failing its exit test since
+  // `since_us`, or showing a changed candidate since `change_since_us`).
+  struct Track {
+    bool active = false;
+    Symbol symbol{};
+    float confidence = 0.0f;
+    std::int64_t since_us = 0;
+    bool since_set = false;
+    std::int64_t change_since_us = 0;
+    bool change_set = false;
+    std::int64_t last_good_us = 0;
+    std::int64_t started_us = 0;
+  };
+  enum class Cond : std::uint8_t { unknown, no, yes };
+  // The per-frame facts the windows look back over.
+  struct Sample {
+    std::int64_t t_us = 0;
+    std::array<bool, 2> arm_ok{};
+    std::array<glm::vec3, 2> direction{};  // smoothed shoulder→hand, unit
+    std::array<float, 2> extension{};
+    bool torso_ok = false;
+    float torso_x = 0.0f, torso_z = 0.0f;
+  };
+
+  void step(Track& track, Cond cond, const Symbol& candidate, float confidence, bool may_start,
+            bool wants_restart, int enter_hold_ms, int exit_hold_ms, std::int64_t t,
+            std::vector<Recognized>& out);
+  void start(Track& track, const Symbol& s, float confidence, std::int64_t t, std::vector<Recognized>& out);
+  void release(Track& track, std::int64_t t, std::vector<Recognized>& out);
+  const Sample& sample_back(int k) const;  // k = 0 newest
+  bool arm_stable(int arm, bool need_still) const;
+  // Nearest view target to a ray from `origin`, parallax-corrected; -1 if none.
+  int nearest_target(const glm::vec3& head, const glm::vec3& origin, const glm::vec3& dir,
+                     float* angle_deg) const;
+  float angle_to_target(int index, const glm::vec3& head, const glm::vec3& origin,
+                        const glm::vec3& dir) const;
+  bool pointing_may_start(int arm, bool has_participant) const;
+  void recognize_pointing(const body::BodyFrame& f, const glm::vec3& head,
+                          const std::array<glm::vec3, 2>& shoulder, const std::array<bool, 2>& hand_up,
+                          const std::array<bool, 2>& blocked, std::vector<Recognized>& out);
+
+  RecognizerOptions options_;
+  std::array<ViewTarget, kMaxViewTargets> view_{};
+  int view_count_ = 0;
+
+  std::array<Sample, kRecognizerHistory> history_{};
+  int history_head_ = 0;  // index of the newest sample
+  int history_size_ = 0;
+  bool have_frame_ = false;
+  std::int64_t last_t_us_ = 0;
+  int ignored_frames_ = 0;
+
+  Track pointing_;
+  int pointing_arm_ = 0;  // 0 left, 1 right: the arm of the active pointing
+  Track hands_up_;
+  std::array<Track, 2> raise_hand_{};
+  Track head_turn_;
+  Track walking_;
+  std::int64_t walk_start_us_ = 0;
+  float walk_px_ = 0.0f, walk_pz_ = 0.0f, walk_vx_ = 0.0f, walk_vz_ = 0.0f;
+  Track folding_arms_;
+  std::array<Track, 2> hand_to_waist_{};
+};
+
+}  // namespace rhp::symbol
