@@ -103,6 +103,20 @@ bool Recognizer::arm_stable(int arm, bool need_still) const {
   return false;  // not enough history to cover the window yet
 }
 
+bool Recognizer::facing_stable() const {
+  if (history_size_ == 0) return false;
+  const Sample& now = sample_back(0);
+  if (!now.facing_ok) return false;
+  const float cos_limit = std::cos(rad(options_.head_stable_deg));
+  const std::int64_t window_us = std::int64_t{options_.enter_hold_ms} * 1000;
+  for (int k = 1; k < history_size_; ++k) {
+    const Sample& s = sample_back(k);
+    if (!s.facing_ok || glm::dot(s.facing, now.facing) < cos_limit) return false;
+    if (now.t_us - s.t_us >= window_us) return true;
+  }
+  return false;
+}
+
 float Recognizer::angle_to_target(int index, const glm::vec3& head, const glm::vec3& origin,
                                   const glm::vec3& dir) const {
   const glm::vec3 point = head + view_[static_cast<std::size_t>(index)].direction * options_.view_distance_m;
@@ -371,6 +385,11 @@ void Recognizer::on_frame(const body::BodyFrame& f, std::vector<Recognized>& out
     s.extension[arm] = len / reach;
   }
   s.torso_ok = good(Joint::torso);
+  {
+    const float len = glm::length(f.facing);
+    s.facing_ok = f.facing_confidence >= min_conf && std::isfinite(len) && len > 1e-6f;
+    if (s.facing_ok) s.facing = f.facing / len;
+  }
   s.torso_x = torso.x;
   s.torso_z = torso.z;
   history_head_ = (history_head_ + 1) % kRecognizerHistory;
@@ -460,10 +479,9 @@ void Recognizer::on_frame(const body::BodyFrame& f, std::vector<Recognized>& out
   // head_turn: only from a reported facing; yaw toward the body's left is
   // positive (right-handed about +Y), pitch up is positive.
   {
-    const glm::vec3 fv = f.facing;
-    const float len = glm::length(fv);
-    const bool known = f.facing_confidence >= min_conf && std::isfinite(len) && len > 1e-6f;
-    const glm::vec3 facing = known ? fv / len : forward;
+    const bool known = s.facing_ok;
+    const glm::vec3 facing = known ? s.facing : forward;
+    const bool stable = facing_stable();
     const float turn = angle_deg(facing, forward);
     const bool holds = head_turn_.active ? turn > o.head_turn_exit_deg : turn > o.head_turn_enter_deg;
     float target_angle = kInfiniteDeg;
@@ -503,7 +521,7 @@ void Recognizer::on_frame(const body::BodyFrame& f, std::vector<Recognized>& out
       }
     }
     const float c = f.facing_confidence * margin_factor(turn - o.head_turn_enter_deg, 15.0f);
-    step(head_turn_, cond_of(known, holds), candidate, std::min(c, 1.0f), true, wants_restart,
+    step(head_turn_, cond_of(known, holds), candidate, std::min(c, 1.0f), stable, wants_restart && stable,
          o.enter_hold_ms, o.exit_hold_ms, t, out);
   }
 

@@ -77,6 +77,9 @@ struct RecognizerOptions {
   float head_turn_exit_deg = 10.0f;
   float head_target_deg = 12.0f;       // a ViewTarget within this of the facing is the target
   float head_turn_change_deg = 15.0f;  // head_turn_by restarts when yaw or pitch move this much
+  // A head turn starts or changes only once the facing has stayed within this
+  // of the current one for enter_hold_ms: a head sweeping past gives no symbols.
+  float head_stable_deg = 6.0f;
 
   // Walking: torso ground-plane speed over walk_window_ms.
   float walk_enter_m_s = 0.30f;
@@ -163,6 +166,8 @@ class Recognizer {
     std::array<float, 2> extension{};
     bool torso_ok = false;
     float torso_x = 0.0f, torso_z = 0.0f;
+    bool facing_ok = false;
+    glm::vec3 facing{0.0f, 0.0f, 1.0f};  // unit
   };
 
   void step(Track& track, Cond cond, const Symbol& candidate, float confidence, bool may_start,
@@ -172,6 +177,7 @@ class Recognizer {
   void release(Track& track, std::int64_t t, std::vector<Recognized>& out);
   const Sample& sample_back(int k) const;  // k = 0 newest
   bool arm_stable(int arm, bool need_still) const;
+  bool facing_stable() const;
   // Nearest view target to a ray from `origin`, parallax-corrected; -1 if none.
   int nearest_target(const glm::vec3& head, const glm::vec3& origin, const glm::vec3& dir,
                      float* angle_deg) const;
