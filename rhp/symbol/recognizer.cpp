@@ -322,7 +322,7 @@ void Recognizer::recognize_pointing(const body::BodyFrame& f, const glm::vec3& h
 void Recognizer::on_frame(const body::BodyFrame& f, std::vector<Recognized>& out) {
   const RecognizerOptions& o = options_;
   const std::int64_t t = f.timestamp_us;
-  if (have_frame_ && t <= last_t_us_) {
+  if (t < 0 || t > kMaxTimestampUs || (have_frame_ && t <= last_t_us_)) {
     ++ignored_frames_;
     return;
   }
@@ -332,9 +332,15 @@ void Recognizer::on_frame(const body::BodyFrame& f, std::vector<Recognized>& out
   const std::size_t first_new = out.size();
 
   const float min_conf = o.min_joint_confidence;
-  const auto good = [&](Joint j) { return f[j].confidence >= min_conf; };
+  // A joint counts when it is confident and its position is a real place: a
+  // NaN or a coordinate beyond kMaxCoordinateM from a broken source is unseen.
+  const auto good = [&](Joint j) {
+    const glm::vec3& p = f[j].position;
+    return f[j].confidence >= min_conf && std::abs(p.x) <= kMaxCoordinateM &&
+           std::abs(p.y) <= kMaxCoordinateM && std::abs(p.z) <= kMaxCoordinateM;
+  };
   const auto pos = [&](Joint j) { return f[j].position; };
-  const auto conf = [&](Joint j) { return f[j].confidence; };
+  const auto conf = [&](Joint j) { return std::clamp(f[j].confidence, 0.0f, 1.0f); };
   constexpr std::array<Joint, 2> kHand = {Joint::left_hand, Joint::right_hand};
   constexpr std::array<Joint, 2> kElbow = {Joint::left_elbow, Joint::right_elbow};
 
@@ -387,7 +393,7 @@ void Recognizer::on_frame(const body::BodyFrame& f, std::vector<Recognized>& out
   s.torso_ok = good(Joint::torso);
   {
     const float len = glm::length(f.facing);
-    s.facing_ok = f.facing_confidence >= min_conf && std::isfinite(len) && len > 1e-6f;
+    s.facing_ok = f.facing_confidence >= min_conf && std::isfinite(len) && len > 1e-6f && len < 1e6f;
     if (s.facing_ok) s.facing = f.facing / len;
   }
   s.torso_x = torso.x;
@@ -520,7 +526,8 @@ void Recognizer::on_frame(const body::BodyFrame& f, std::vector<Recognized>& out
             static_cast<float>(std::abs(cur.param[1] - candidate.param[1])) > o.head_turn_change_deg;
       }
     }
-    const float c = f.facing_confidence * margin_factor(turn - o.head_turn_enter_deg, 15.0f);
+    const float c =
+        std::clamp(f.facing_confidence, 0.0f, 1.0f) * margin_factor(turn - o.head_turn_enter_deg, 15.0f);
     step(head_turn_, cond_of(known, holds), candidate, std::min(c, 1.0f), stable, wants_restart && stable,
          o.enter_hold_ms, o.exit_hold_ms, t, out);
   }

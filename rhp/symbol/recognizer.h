@@ -118,6 +118,11 @@ struct Recognized {
 // the longest default window (300 ms) up to 850 Hz; at higher rates the windows
 // shrink to what the history holds (stability then reads as not yet stable).
 inline constexpr int kRecognizerHistory = 256;
+// Frames with a timestamp outside 0..kMaxTimestampUs (about 285 years) are
+// ignored, so no time difference can overflow.
+inline constexpr std::int64_t kMaxTimestampUs = std::int64_t{1} << 53;
+// Joint coordinates beyond this (metres) are treated as not seen.
+inline constexpr float kMaxCoordinateM = 1000.0f;
 
 class Recognizer {
  public:
@@ -131,8 +136,9 @@ class Recognizer {
   // Consumes one frame and appends the edges it decides to `out` (releases
   // before starts). Every start is followed later by exactly one release; a
   // changed target or parameter is a release then a start. A frame whose
-  // timestamp is not after the previous one is ignored. Allocates nothing
-  // itself (only `out` may grow).
+  // timestamp is not after the previous one, or outside 0..kMaxTimestampUs, is
+  // ignored; joints that are NaN or absurdly far count as unseen. Allocates
+  // nothing itself (only `out` may grow).
   void on_frame(const body::BodyFrame& frame, std::vector<Recognized>& out);
   // Releases every active symbol at `t_us` (source lost, situation changed)
   // and forgets the history.

@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +20,22 @@
 #include "rhp/body/pose.h"
 #include "rhp/core/random.h"
 #include "rhp/symbol/transfer_rules.h"
+
+// Counts every allocation in this test binary, so a test can show that steady
+// frames allocate nothing (the other tests are unaffected: it only counts).
+// GCC sees operator delete's free() inlined next to `new` and calls the pair
+// mismatched; here they are the matching malloc/free underneath both.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -734,9 +753,8 @@ struct RecognitionStats {
   }
 };
 
-RecognitionStats measure(bool early, int seeds) {
+RecognitionStats measure(bool early, int seeds, RecognizerOptions o = {}) {
   RecognitionStats st;
-  RecognizerOptions o;
   o.early_pointing = early;
   for (const Gesture& g : gesture_set()) {
     for (int seed = 1; seed <= seeds; ++seed) {
@@ -825,6 +843,20 @@ TEST(Recognizer, ArmThatRisesAndDropsWithoutEarlyPointingGivesNothing) {
     const auto out = run(r, frames(gesture_set()[static_cast<std::size_t>(k)].script));
     EXPECT_TRUE(out.empty()) << describe(out);
   }
+}
+
+TEST(Recognizer, SteadyFramesDoNotAllocate) {
+  // A feint (start, release + start, release) plus a walk, all with a warmed-up output buffer.
+  std::vector<BodyFrame> fs = frames(gesture_set()[4].script);
+  Recognizer r = with_view();
+  std::vector<Recognized> out;
+  out.reserve(64);
+  const long before = g_allocations.load();
+  for (const BodyFrame& f : fs) r.on_frame(f, out);
+  r.release_all(fs.back().timestamp_us + 1, out);
+  const long allocations = g_allocations.load() - before;
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GE(out.size(), 2u);
 }
 
 TEST(Recognizer, SeatedSituationDropsWalking) {
