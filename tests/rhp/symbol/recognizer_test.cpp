@@ -587,6 +587,34 @@ TEST(Recognizer, HandHoveringAtTheThresholdDoesNotFlicker) {
   }
 }
 
+TEST(Recognizer, PointingAtTheEdgeOfATargetsConeDoesNotFlicker) {
+  // Aimed 9..15° to the side of P2 (the enter angle is 12°; the estimated
+  // shoulder shifts the measured angle a little) with 5 mm noise for 4 s: it
+  // may start as a direction and then settle on P2, but never swaps back.
+  int as_direction = 0, as_participant = 0;
+  for (float offset = 9.0f; offset <= 15.0f; offset += 1.0f) {
+    const glm::vec3 edge = aim_at(1, view_direction(kTargetYaw[1] - offset, -5.0f));
+    Recognizer r = with_view();
+    const Script s = {{0, rest()},
+                      {400, pointing(1, edge, 1.0f)},
+                      {4400, pointing(1, edge, 1.0f)},
+                      {4800, rest()},
+                      {5200, rest()}};
+    const auto out = run(r, frames(s, {.seed = static_cast<std::uint64_t>(offset)}));
+    const auto pts = starts_of(out, Label::pointing);
+    ASSERT_GE(pts.size(), 1u) << describe(out);
+    EXPECT_LE(pts.size(), 2u) << "offset " << offset << ": " << describe(out);
+    if (pts.size() == 2) {
+      EXPECT_EQ(pts[1], Symbol::pointing_at(2)) << describe(out);
+    }
+    (pts.back().form == TargetForm::direction ? as_direction : as_participant) += 1;
+    expect_balanced(out);
+  }
+  // The sweep really crosses the boundary.
+  EXPECT_GT(as_direction, 0);
+  EXPECT_GT(as_participant, 0);
+}
+
 TEST(Recognizer, LowConfidenceFramesNeitherStartNorRelease) {
   const Figure up = hand_up(hand_up(rest(), 0), 1);
   // Held up the whole time, but the hands are unsure for the first second:
@@ -753,13 +781,29 @@ struct RecognitionStats {
   }
 };
 
-RecognitionStats measure(bool early, int seeds, RecognizerOptions o = {}) {
+// Each gesture rendered with `seeds` noise seeds, once, shared by both modes.
+struct RenderedGesture {
+  const Gesture* gesture;
+  std::vector<BodyFrame> frames;
+};
+std::vector<RenderedGesture> render(const std::vector<Gesture>& gestures, int seeds) {
+  std::vector<RenderedGesture> out;
+  for (const Gesture& g : gestures) {
+    for (int seed = 1; seed <= seeds; ++seed) {
+      out.push_back({&g, frames(g.script, {.seed = static_cast<std::uint64_t>(seed * 31)})});
+    }
+  }
+  return out;
+}
+
+RecognitionStats measure(bool early, const std::vector<RenderedGesture>& set, RecognizerOptions o = {}) {
   RecognitionStats st;
   o.early_pointing = early;
-  for (const Gesture& g : gesture_set()) {
-    for (int seed = 1; seed <= seeds; ++seed) {
+  for (const RenderedGesture& rg : set) {
+    const Gesture& g = *rg.gesture;
+    {
       Recognizer r = with_view(o);
-      const auto out = run(r, frames(g.script, {.seed = static_cast<std::uint64_t>(seed * 31)}));
+      const auto out = run(r, rg.frames);
       expect_balanced(out);
       bool first = true;
       bool found_final = false;
@@ -796,8 +840,10 @@ RecognitionStats measure(bool early, int seeds, RecognizerOptions o = {}) {
 
 TEST(RecognitionStats, EarlyPointingIsEarlierThanLateAndRarelyWrong) {
   constexpr int kSeeds = 3;
-  const RecognitionStats early = measure(true, kSeeds);
-  const RecognitionStats late = measure(false, kSeeds);
+  const std::vector<Gesture> gestures = gesture_set();
+  const std::vector<RenderedGesture> set = render(gestures, kSeeds);
+  const RecognitionStats early = measure(true, set);
+  const RecognitionStats late = measure(false, set);
   const auto print = [](const char* name, const RecognitionStats& s) {
     std::cout << "[pointing " << name << "] median onset->symbol " << RecognitionStats::median(s.delay_ms)
               << " ms, median ahead of full extension " << RecognitionStats::median(s.ahead_of_full_ms)
