@@ -17,6 +17,32 @@
 
 namespace rhp::symbol {
 
+// How the body is read (site frame: metres, +Y up, at rest facing +Z, left +X):
+// - Lateral axis (toward the person's left) from the knees, which turn with the
+//   body but not with the head or the arms; without confident knees, +X. The
+//   body's forward is lateral × up (+Z at rest): the rest facing for head turns
+//   and "in front" for folded arms. The facing is not used for it, or a turned
+//   head would turn the body with it.
+// - Shoulders: torso + shoulder_height·(head − torso) ± shoulder_half_width_m
+//   along the lateral axis (within 7 cm of the default 1.7 m skeleton's);
+//   "hips" the same with hip_height / hip_half_width_m: where a hand rests on
+//   the waist (about the iliac crest), not the leg joint.
+// - Arm extension: |shoulder→hand| / (|shoulder→elbow| + |elbow→hand|), so it
+//   needs no calibrated arm length.
+// - Pointing: a ViewTarget's direction is from the head, the arm's ray from
+//   the shoulder, so each target is placed view_distance_m from the head and
+//   the angle is between the ray and shoulder→that point (parallax-corrected;
+//   with a huge view_distance_m it is the plain angle between directions).
+// - head_turn_by: yaw about +Y from the body's forward, positive toward the
+//   person's left (right-handed); pitch positive up; degrees, rounded.
+// - walking(px, py, vx, vy): px, py = torso x, z in cm at the start edge;
+//   vx, vy = torso x, z velocity in cm/s over walk_window_ms. A receiver dead-
+//   reckons; walking restarts only when that goes off (see the options).
+// Exclusions: hands_up and raise_hand never overlap (one is released before
+// the other starts); a hand above the head is raise_hand, never pointing; an
+// arm in raise_hand, hand_to_waist or folding_arms does not point; only one
+// pointing at a time (the right arm wins a tie).
+
 // Where another participant appears to this person: a unit direction in the
 // site frame from the person's head (the site's view layout: their face on the
 // screen in front, or their seat in the room).
@@ -46,7 +72,13 @@ struct RecognizerOptions {
   float hip_height = -0.40f;
   float hip_half_width_m = 0.15f;
 
-  // Pointing: the ray from the estimated shoulder through the hand.
+  // Pointing: the ray from the estimated shoulder through the hand. With
+  // early_pointing a pointing starts once the arm's direction is stable and it
+  // is >= pointing_early_extension with a participant resolved; otherwise (and
+  // always for pointing_toward) only at pointing_full_extension and still. On
+  // the test's scripted gestures (recognizer_test.cpp, RecognitionStats) early
+  // starts ~320 ms sooner, ~330 ms before full extension, and every feint there
+  // (3 of 7 gestures) fools it at first; late starts are never fooled.
   bool early_pointing = true;
   float pointing_early_extension = 0.60f;       // |shoulder→hand| / (upper + lower arm), early start
   float pointing_full_extension = 0.90f;        // the same, start without early pointing
@@ -128,7 +160,10 @@ class Recognizer {
  public:
   explicit Recognizer(RecognizerOptions options = {});
 
-  // Replaces the view layout. Refuses (and keeps the old layout) more than
+  // Replaces the view layout (copied; the span need not outlive the call).
+  // Active symbols keep their targets until the next stable frame re-resolves
+  // them. Returns a Status rather than nothing because the layout comes from
+  // the site's configuration: it refuses (and keeps the old layout) more than
   // kMaxViewTargets targets, a participant id out of range or listed twice,
   // and a direction that is zero or not finite; the message names the index.
   Status set_view(std::span<const ViewTarget> targets);
