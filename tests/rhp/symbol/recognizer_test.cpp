@@ -401,6 +401,34 @@ TEST(Recognizer, HandsUpWhenBothHandsAreAboveTheHead) {
   expect_balanced(out);
 }
 
+TEST(Recognizer, ConfidenceFollowsJointConfidenceAndMargin) {
+  const Figure up = hand_up(hand_up(rest(), 0), 1);
+  const auto confidence_with = [&](float joint_confidence) {
+    Recognizer r = with_view();
+    const auto out = run(r, frames(hold(up, 400, 1500), {.confidence = joint_confidence}));
+    EXPECT_EQ(starts(out), std::vector<Symbol>{Symbol::hands_up()}) << describe(out);
+    return out.empty() ? -1.0f : out.front().confidence;
+  };
+  const float sure = confidence_with(1.0f);
+  const float unsure = confidence_with(0.7f);
+  // Hands 30 cm above the head are well past the 5 cm threshold: full margin.
+  EXPECT_NEAR(sure, 1.0f, 1e-6f);
+  EXPECT_NEAR(unsure, 0.7f, 1e-6f);
+  // Barely above the threshold: about half.
+  Figure low = rest();
+  for (int side = 0; side < 2; ++side) {
+    low.arm[side].dir = glm::normalize(glm::vec3(side == 0 ? 0.2f : -0.2f, 0.55f, 0.8f));
+    low.arm[side].extension = 1.0f;
+  }
+  Recognizer r = with_view();
+  const auto out = run(r, frames(hold(low, 400, 1500), {.noise_m = 0.0f}));
+  ASSERT_EQ(starts(out), std::vector<Symbol>{Symbol::hands_up()}) << describe(out);
+  EXPECT_GT(out.front().confidence, 0.5f);
+  EXPECT_LT(out.front().confidence, 0.8f);
+  // The release carries the start's confidence.
+  EXPECT_EQ(out.back().confidence, out.front().confidence);
+}
+
 TEST(Recognizer, RaiseHandNamesTheSide) {
   for (int side = 0; side < 2; ++side) {
     Recognizer r = with_view();
