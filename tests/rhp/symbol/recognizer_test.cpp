@@ -866,7 +866,7 @@ RecognitionStats measure(bool early, const std::vector<RenderedGesture>& set, Re
   return st;
 }
 
-TEST(RecognitionStats, EarlyPointingIsEarlierThanLateAndRarelyWrong) {
+TEST(RecognitionStats, EarlyPointingIsEarlierAndOnlyFeintsFoolIt) {
   constexpr int kSeeds = 3;
   const std::vector<Gesture> gestures = gesture_set();
   const std::vector<RenderedGesture> set = render(gestures, kSeeds);
@@ -888,7 +888,7 @@ TEST(RecognitionStats, EarlyPointingIsEarlierThanLateAndRarelyWrong) {
   EXPECT_GT(RecognitionStats::median(late.delay_ms), 0.0);
   EXPECT_LT(RecognitionStats::median(late.delay_ms), 1500.0);
   EXPECT_EQ(late.false_alarms, 0) << "waiting for full extension must not be fooled by these feints";
-  // Early starts pay for speed with some feints (that is what the figure reports), never most of them.
+  // Early starts pay for speed: feints (3 of the 7 gestures) may fool them, real pointings never.
   EXPECT_LE(early.false_alarms, 3 * kSeeds);
 }
 
