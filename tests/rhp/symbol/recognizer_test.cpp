@@ -745,6 +745,7 @@ struct Gesture {
   std::optional<Symbol> final_target;  // nullopt: the arm never really points
   int onset_ms = kOnsetMs;
   int full_extension_ms = kFullExtensionMs;
+  int feint_count = 0;  // 1 for the feints
 };
 
 std::vector<Gesture> gesture_set() {
@@ -768,7 +769,8 @@ std::vector<Gesture> gesture_set() {
                 {kOnsetMs + 2500, rest()}},
                Symbol::pointing_at(3),
                kOnsetMs,
-               kOnsetMs + 900});
+               kOnsetMs + 900,
+               1});
   // Feint: the arm rises toward P1, hesitates, drops.
   const glm::vec3 p1 = aim_at(1, view_direction(kTargetYaw[0], -5.0f));
   g.push_back({"rise and drop (hesitant)",
@@ -780,7 +782,8 @@ std::vector<Gesture> gesture_set() {
                 {kOnsetMs + 1300, rest()}},
                std::nullopt,
                kOnsetMs,
-               -1});
+               -1,
+               1});
   // Feint: rises and drops in one movement.
   const glm::vec3 p4 = aim_at(1, view_direction(kTargetYaw[3], -5.0f));
   g.push_back({"rise and drop (quick)",
@@ -791,7 +794,8 @@ std::vector<Gesture> gesture_set() {
                 {kOnsetMs + 1200, rest()}},
                std::nullopt,
                kOnsetMs,
-               -1});
+               -1,
+               1});
   return g;
 }
 
@@ -801,6 +805,7 @@ struct RecognitionStats {
   int starts = 0;                        // first starts in all gestures
   int false_alarms = 0;                  // wrong target, or released before full extension / never extended
   int missed = 0;                        // a real pointing never recognised
+  int false_alarms_on_plain = 0;         // false alarms on gestures without a feint
   static double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
@@ -852,7 +857,10 @@ RecognitionStats measure(bool early, const std::vector<RenderedGesture>& set, Re
           const bool wrong = !g.final_target || !(x.symbol == *g.final_target);
           const bool early_release =
               g.full_extension_ms < 0 || released_us < std::int64_t{g.full_extension_ms} * 1000;
-          if (wrong || early_release) ++st.false_alarms;
+          if (wrong || early_release) {
+            ++st.false_alarms;
+            if (g.feint_count == 0) ++st.false_alarms_on_plain;
+          }
         }
         if (g.final_target && x.symbol == *g.final_target && !found_final) {
           found_final = true;
@@ -889,6 +897,7 @@ TEST(RecognitionStats, EarlyPointingIsEarlierAndOnlyFeintsFoolIt) {
   EXPECT_LT(RecognitionStats::median(late.delay_ms), 1500.0);
   EXPECT_EQ(late.false_alarms, 0) << "waiting for full extension must not be fooled by these feints";
   // Early starts pay for speed: feints (3 of the 7 gestures) may fool them, real pointings never.
+  EXPECT_EQ(early.false_alarms_on_plain, 0);
   EXPECT_LE(early.false_alarms, 3 * kSeeds);
 }
 
