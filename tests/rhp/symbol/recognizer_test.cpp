@@ -884,8 +884,8 @@ TEST(RecognitionStats, EarlyPointingIsEarlierAndOnlyFeintsFoolIt) {
     std::cout << "[pointing " << name << "] median onset->symbol " << RecognitionStats::median(s.delay_ms)
               << " ms, median ahead of full extension " << RecognitionStats::median(s.ahead_of_full_ms)
               << " ms, first starts " << s.starts << ", false alarms " << s.false_alarms << " ("
-              << (s.starts > 0 ? 100.0 * s.false_alarms / s.starts : 0.0) << " %), missed " << s.missed
-              << "\n";
+              << (s.starts > 0 ? 100.0 * s.false_alarms / s.starts : 0.0) << " %), on feint-free gestures "
+              << s.false_alarms_on_plain << ", missed " << s.missed << "\n";
   };
   print("early", early);
   print("late ", late);
