@@ -1,4 +1,4 @@
 rhp_module(symbol DETERMINISTIC
-  SOURCES symbol.cpp codec.cpp transfer_rules.cpp
+  SOURCES symbol.cpp codec.cpp transfer_rules.cpp raw_motion.cpp
   DEPS rhp::body rhp::core
   PRIVATE_DEPS rhp::json)
