@@ -129,7 +129,9 @@ Code canonical_code(const glm::quat& q, int bits) {
   const std::int32_t m = max_value(bits);
   Code best;
   double best_dot = -1.0;
-  for (std::uint32_t index : indices) {
+  for (int n = 0; n < 2; ++n) {
+    const std::uint32_t index = indices[n];
+    if (n == 1 && index == indices[0]) break;
     const Code base = quantise_dropping(c, index, bits);
     for (int d = 0; d < 27; ++d) {
       Code cand = base;
@@ -139,10 +141,13 @@ Code canonical_code(const glm::quat& q, int bits) {
         cand.v[k] += steps[k];
         in_range = in_range && cand.v[k] >= -m && cand.v[k] <= m;
       }
-      if (!in_range || !canonical(cand, bits)) continue;
+      std::int64_t sum = 0;
+      for (std::int32_t v : cand.v) sum += std::int64_t{v} * v;
+      if (!in_range || sum > 2 * std::int64_t{m} * m) continue;
       const std::array<double, 4> r = normalised(dequantise(cand, bits));
       const double dot = std::fabs(c[0] * r[0] + c[1] * r[1] + c[2] * r[2] + c[3] * r[3]);
-      if (dot > best_dot) {
+      // The canonical test is the dearer half, so only for a better candidate.
+      if (dot > best_dot && canonical(cand, bits)) {
         best_dot = dot;
         best = cand;
       }

@@ -78,7 +78,7 @@ inline constexpr int kRawCoarseBits = 9;
 // the first-order bound is 2 · 2 · (√3/2)·h rad = 0.27° at 10 bits, 0.54° at 9.
 // Choosing the best of the neighbouring codes (encode_raw does) brings the
 // measured worst case to about 0.20° and 0.40°; raw_motion_test prints the
-// figures over 10^5 random rotations and checks them against these bounds.
+// figures over 4·10^4 random rotations and checks them against these bounds.
 inline constexpr double kRawFineErrorBoundDegrees = 0.25;
 inline constexpr double kRawCoarseErrorBoundDegrees = 0.5;
 

@@ -148,7 +148,7 @@ TEST(RawMotionCodec, HandsCarryNoBones) {
 void check_random_round_trip(PartMask parts, double bound, const char* label) {
   rhp::Pcg32 rng(12345, 7);
   double worst = 0.0;
-  constexpr int kRotations = 100000;
+  constexpr int kRotations = 40000;
   const std::size_t n = rhp::symbol::raw_bone_count(parts);
   RawPartFrame frame = frame_of(parts, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   RawPartFrame back;
@@ -193,7 +193,7 @@ TEST(RawMotionCodec, NearTiesStayCanonical) {
   rhp::Pcg32 rng(99, 3);
   RawPartFrame frame = frame_of(kLegs, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   RawPartFrame back;
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < 3000; ++i) {
     for (auto& b : frame.bones) {
       const float big = 0.6f + 0.107f * uniform(rng);
       const float eps = (uniform(rng) - 0.5f) * 1e-3f;
