@@ -112,37 +112,45 @@ bool canonical(const Code& code, int bits) {
   return sum <= 2 * m * m && quantise(dequantise(code, bits), bits) == code;
 }
 
-// The encoder's output, always canonical: of the codes within one step per
-// component of the rounded one, for the largest component's index and for the
-// one requantising the rounded code picks, the canonical one nearest `q`.
-// Searching rather than rounding matters twice. Rounding each component alone
-// ignores that the dropped one is rebuilt from the other three (the joint
-// choice lowers the worst case from 0.235° to 0.20° at 10 bits). And near a tie
-// between the two largest components, rounding the kept one up shrinks the
-// rebuilt one below it (0.700 and 0.700 store as 0.70017 and rebuild as
-// 0.69983), so the rounded code is not canonical and requantising only swaps
-// the two back and forth; a neighbour always is.
+// The encoder's output, always canonical: of the codes whose components are
+// each the floor or the ceiling of the exact scaled value, for the largest
+// component's index and for the one requantising the rounded code picks, the
+// canonical one nearest `q`. Searching rather than rounding matters twice.
+// Rounding each component alone ignores that the dropped one is rebuilt from
+// the other three (the joint choice lowers the measured worst case from 0.235°
+// to 0.20° at 10 bits). And near a tie between the two largest components,
+// rounding the kept one up shrinks the rebuilt one below it (0.700 and 0.700
+// store as 0.70017 and rebuild as 0.69983), so the rounded code is not
+// canonical and requantising only swaps the two back and forth. The code with
+// every component rounded toward zero is always canonical: the rebuilt
+// component only grows and the others only shrink.
 Code canonical_code(const glm::quat& q, int bits) {
   const Code first = quantise(q, bits);
   const std::array<double, 4> c = normalised(q);
   const std::uint32_t indices[2] = {first.index, quantise(dequantise(first, bits), bits).index};
   const std::int32_t m = max_value(bits);
+  const double s = scale(bits);
   Code best;
   double best_dot = -1.0;
   for (int n = 0; n < 2; ++n) {
     const std::uint32_t index = indices[n];
     if (n == 1 && index == indices[0]) break;
-    const Code base = quantise_dropping(c, index, bits);
-    for (int d = 0; d < 27; ++d) {
-      Code cand = base;
-      const int steps[3] = {d % 3 - 1, d / 3 % 3 - 1, d / 9 - 1};
+    const double sign = c[index] < 0.0 ? -1.0 : 1.0;
+    std::array<std::int32_t, 3> floor{};
+    int k = 0;
+    for (std::uint32_t i = 0; i < 4; ++i) {
+      if (i != index) floor[k++] = static_cast<std::int32_t>(std::floor(sign * c[i] * s));
+    }
+    for (int d = 0; d < 8; ++d) {
+      Code cand;
+      cand.index = index;
       bool in_range = true;
-      for (int k = 0; k < 3; ++k) {
-        cand.v[k] += steps[k];
-        in_range = in_range && cand.v[k] >= -m && cand.v[k] <= m;
-      }
       std::int64_t sum = 0;
-      for (std::int32_t v : cand.v) sum += std::int64_t{v} * v;
+      for (int j = 0; j < 3; ++j) {
+        cand.v[j] = floor[j] + ((d >> j) & 1);
+        in_range = in_range && cand.v[j] >= -m && cand.v[j] <= m;
+        sum += std::int64_t{cand.v[j]} * cand.v[j];
+      }
       if (!in_range || sum > 2 * std::int64_t{m} * m) continue;
       const std::array<double, 4> r = normalised(dequantise(cand, bits));
       const double dot = std::fabs(c[0] * r[0] + c[1] * r[1] + c[2] * r[2] + c[3] * r[3]);
@@ -241,7 +249,8 @@ glm::quat half(const glm::quat& q) { return glm::normalize(glm::quat(q.w + 1.0f,
 // The direction of `v` (already in the parent's frame); false when too short to tell.
 bool direction(const glm::vec3& v, glm::vec3& out) {
   const float len = glm::length(v);
-  if (!(len >= kMinSegmentMetres)) return false;
+  // Two finite joints far apart can still overflow the length: refuse that too.
+  if (!(len >= kMinSegmentMetres) || !std::isfinite(len)) return false;
   out = v / len;
   return true;
 }

@@ -36,6 +36,7 @@ inline constexpr body::PartMask kRawEncodableParts = {body::BodyPart::head,     
                                                       body::BodyPart::left_leg, body::BodyPart::right_leg};
 inline constexpr std::size_t kMaxRawBonesPerPart = 2;
 inline constexpr std::size_t kMaxRawBones = 12;  // 6 encodable parts x 2 bones
+static_assert(kMaxRawBones == 6 * kMaxRawBonesPerPart, "every encodable part carries at most two bones");
 // The bones `p` carries, in bone order; empty for the hands.
 std::span<const body::Bone> raw_bones_of(body::BodyPart p);
 // The bones `parts` carries (parts outside kRawEncodableParts add nothing), in bone order.
@@ -61,9 +62,14 @@ struct RawPartFrame {
 //   u8  part mask (bit i = BodyPart i), only kRawEncodableParts bits
 //   per bone, in bone order: 2-bit index of the dropped component (0 w, 1 x,
 //   2 y, 3 z) then the other three in order as B-bit two's complement integers
-//   v = round(c * (2^(B-1) - 1) * sqrt(2)), |v| <= 2^(B-1) - 1; the quaternion
-//   is negated first so the dropped (largest) component is positive.
+//   v ≈ c * (2^(B-1) - 1) * sqrt(2), |v| <= 2^(B-1) - 1; the quaternion is
+//   negated first so the dropped (largest) component is positive and is
+//   rebuilt as sqrt(1 - sum of the others' squares).
 //   padding bits up to the next byte, all zero.
+// A code is canonical when rounding its decoded rotation gives it back, i.e.
+// the rebuilt component is the largest (ties: the lowest index). The encoder
+// writes, of the codes within one step of the rounded one, the canonical one
+// nearest the rotation; the decoder refuses any other.
 // B is 10 when the message fits kRawCommandBytes at 10 bits (up to 7 bones:
 // two legs = 18 bytes), else 9 (8 bones: arms + legs = 31 bytes; 12 bones, all
 // six parts, = 46 bytes, which is over the net's command cap: send fewer parts).
@@ -75,10 +81,10 @@ inline constexpr int kRawCoarseBits = 9;
 // Worst-case angle between a unit rotation and its decoded form, degrees. The
 // dropped component can be as small as 1/2, and rebuilding it from the other
 // three doubles their error in the worst direction: with h = 1/((2^(B-1)-1)√2)
-// the first-order bound is 2 · 2 · (√3/2)·h rad = 0.27° at 10 bits, 0.54° at 9.
+// the first-order bound is 2 · 2 · (√3/2)·h rad = 0.27° at 10 bits, 0.55° at 9.
 // Choosing the best of the neighbouring codes (encode_raw does) brings the
-// measured worst case to about 0.20° and 0.40°; raw_motion_test prints the
-// figures over 4·10^4 random rotations and checks them against these bounds.
+// measured worst case to about 0.20° and 0.42°; raw_motion_test prints the
+// figures over 2·10^4 random rotations and checks them against these bounds.
 inline constexpr double kRawFineErrorBoundDegrees = 0.25;
 inline constexpr double kRawCoarseErrorBoundDegrees = 0.5;
 

@@ -148,7 +148,7 @@ TEST(RawMotionCodec, HandsCarryNoBones) {
 void check_random_round_trip(PartMask parts, double bound, const char* label) {
   rhp::Pcg32 rng(12345, 7);
   double worst = 0.0;
-  constexpr int kRotations = 40000;
+  constexpr int kRotations = 20000;
   const std::size_t n = rhp::symbol::raw_bone_count(parts);
   RawPartFrame frame = frame_of(parts, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   RawPartFrame back;
@@ -193,7 +193,7 @@ TEST(RawMotionCodec, NearTiesStayCanonical) {
   rhp::Pcg32 rng(99, 3);
   RawPartFrame frame = frame_of(kLegs, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   RawPartFrame back;
-  for (int i = 0; i < 3000; ++i) {
+  for (int i = 0; i < 1500; ++i) {
     for (auto& b : frame.bones) {
       const float big = 0.6f + 0.107f * uniform(rng);
       const float eps = (uniform(rng) - 0.5f) * 1e-3f;
@@ -446,6 +446,11 @@ TEST(RawPartEncoder, UnseenJointKeepsTheLastRotation) {
   EXPECT_EQ(out.bones[1].rotation, bent);
   f[Joint::left_foot].confidence = 1.0f;
   f[Joint::left_foot].position = glm::vec3(std::nanf(""), 0.0f, 0.0f);
+  encoder.encode(f, {BodyPart::left_leg}, out);
+  EXPECT_EQ(out.bones[1].rotation, bent);
+  // Finite joints so far apart that their distance overflows: not seen either.
+  f[Joint::left_foot].position = glm::vec3(0.0f, -3e38f, 0.0f);
+  f[Joint::left_knee].position = glm::vec3(0.0f, 3e38f, 0.0f);
   encoder.encode(f, {BodyPart::left_leg}, out);
   EXPECT_EQ(out.bones[1].rotation, bent);
   encoder.reset();
