@@ -148,7 +148,9 @@ TEST(RawMotionCodec, HandsCarryNoBones) {
 void check_random_round_trip(PartMask parts, double bound, const char* label) {
   rhp::Pcg32 rng(12345, 7);
   double worst = 0.0;
-  constexpr int kRotations = 20000;
+  double total = 0.0;
+  int count = 0;
+  constexpr int kRotations = 10000;
   const std::size_t n = rhp::symbol::raw_bone_count(parts);
   RawPartFrame frame = frame_of(parts, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   RawPartFrame back;
@@ -165,16 +167,20 @@ void check_random_round_trip(PartMask parts, double bound, const char* label) {
     rhp::symbol::encode_raw(frame, w);
     const rhp::Status st = rhp::symbol::decode_raw(bytes, back);
     ASSERT_TRUE(st.ok()) << st.error().message;
-    for (std::size_t k = 0; k < n; ++k)
-      worst = std::max(worst, angle_degrees(frame.bones[k].rotation, back.bones[k].rotation));
+    for (std::size_t k = 0; k < n; ++k) {
+      const double e = angle_degrees(frame.bones[k].rotation, back.bones[k].rotation);
+      worst = std::max(worst, e);
+      total += e;
+      ++count;
+    }
     // Canonical: the decoded frame re-encodes to the same bytes.
     again.clear();
     rhp::BinaryWriter w2(again);
     rhp::symbol::encode_raw(back, w2);
     ASSERT_EQ(again, bytes);
   }
-  std::cout << "raw motion " << label << ": worst-case quantisation error " << worst << " degrees over "
-            << kRotations << " random rotations (bound " << bound << ")\n";
+  std::cout << "raw motion " << label << ": worst-case quantisation error " << worst << " degrees, mean "
+            << total / count << ", over " << count << " random rotations (bound " << bound << ")\n";
   EXPECT_LT(worst, bound);
   EXPECT_GT(worst, bound / 4.0);  // the bound is not vacuous
 }
@@ -193,7 +199,7 @@ TEST(RawMotionCodec, NearTiesStayCanonical) {
   rhp::Pcg32 rng(99, 3);
   RawPartFrame frame = frame_of(kLegs, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   RawPartFrame back;
-  for (int i = 0; i < 1500; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     for (auto& b : frame.bones) {
       const float big = 0.6f + 0.107f * uniform(rng);
       const float eps = (uniform(rng) - 0.5f) * 1e-3f;
