@@ -83,8 +83,9 @@ inline constexpr int kRawCoarseBits = 9;
 // three doubles their error in the worst direction: with h = 1/((2^(B-1)-1)√2)
 // the first-order bound is 2 · 2 · (√3/2)·h rad = 0.27° at 10 bits, 0.55° at 9.
 // Choosing the best of the neighbouring codes (encode_raw does) brings the
-// measured worst case to about 0.20° and 0.42° (means 0.083° and 0.17°); raw_motion_test prints the
-// figures over 10^4 random rotations and checks them against these bounds.
+// measured worst case to about 0.20° and 0.42° (means 0.083° and 0.17°);
+// raw_motion_test prints the figures over 10^4 random rotations and checks
+// them against these bounds.
 inline constexpr double kRawFineErrorBoundDegrees = 0.25;
 inline constexpr double kRawCoarseErrorBoundDegrees = 0.5;
 
