@@ -4,7 +4,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio objdetect
 pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-hidraw)
 rhp_module(acquire
-  SOURCES body_source.cpp
+  SOURCES body_source.cpp hid_descriptor.cpp gamepad.cpp hid_gamepads.cpp
   DEPS rhp::body rhp::core
   PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::LIBLO PkgConfig::HIDAPI)
 target_include_directories(rhp_acquire SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
