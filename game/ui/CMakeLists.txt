@@ -8,7 +8,7 @@ pkg_check_modules(RHP_IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_path(RHP_IMGUI_BACKENDS_DIR imgui_impl_opengl3.h PATHS ${RHP_IMGUI_INCLUDE_DIRS}
           PATH_SUFFIXES backends REQUIRED DOC "libimgui-dev (tools/setup installs it)")
 rhp_module(ui NAMESPACE game
-  SOURCES input.cpp glfw_input.cpp hud.cpp
-  DEPS rhp::symbol rhp::core
+  SOURCES input.cpp glfw_input.cpp hud.cpp hid_input.cpp
+  DEPS rhp::symbol rhp::acquire rhp::core
   PRIVATE_DEPS PkgConfig::RHP_UI_GLFW PkgConfig::RHP_IMGUI ${CMAKE_DL_LIBS})
 target_include_directories(game_ui SYSTEM PRIVATE ${RHP_IMGUI_BACKENDS_DIR} ${RHP_IMGUI_INCLUDE_DIRS})

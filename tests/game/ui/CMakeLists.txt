@@ -1,7 +1,7 @@
 # The mapper needs no display; the HUD and GlfwInput run under xvfb-run with the
 # same launcher as tests/game/render (flock, -noreset, lsan.supp; sanitizer
 # builds pin the GL driver in game::render's Context, so leak reports name it).
-rhp_test(game_ui_tests SOURCES input_test.cpp DEPS game::ui)
+rhp_test(game_ui_tests SOURCES input_test.cpp hid_input_test.cpp DEPS game::ui)
 
 find_program(RHP_XVFB_RUN xvfb-run REQUIRED DOC "xvfb + xauth (tools/setup installs them)")
 find_program(RHP_FLOCK flock REQUIRED)
