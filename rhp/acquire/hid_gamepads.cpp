@@ -16,6 +16,9 @@ namespace {
 
 constexpr std::string_view kLogTag = "acquire";
 
+// hid_init / hid_exit are process-wide: the last HidGamepads alive calls hid_exit.
+int g_hidapi_users = 0;
+
 std::string narrow(const wchar_t* w) {
   std::string s;
   if (!w) return s;
@@ -86,7 +89,7 @@ struct HidGamepads::State {
 
   ~State() {
     for (auto& d : devices) hid_close(d->handle);
-    hid_exit();
+    if (--g_hidapi_users == 0) hid_exit();
   }
 
   void skip(const std::string& path, const std::string& why) {
@@ -188,6 +191,7 @@ struct HidGamepads::State {
 Expected<HidGamepads> HidGamepads::create(std::vector<PadMapping> mappings) {
   if (hid_init() != 0) return rhp::fail("hid: hid_init failed: " + narrow(hid_error(nullptr)));
   auto state = std::make_unique<State>();
+  ++g_hidapi_users;
   state->mappings = std::move(mappings);
   return HidGamepads(std::move(state));
 }
