@@ -425,6 +425,8 @@ Status PadDecoder::decode(std::span<const std::uint8_t> report, StandardPad& out
         break;
       case Role::button_array: {
         // An array lists the buttons down now: whatever it does not list is up.
+        // (A pad mixing array and variable buttons would lose the variable ones
+        // until their report comes again; no common pad does.)
         if (!arrays_cleared) {
           raw_buttons_.fill(false);
           arrays_cleared = true;

@@ -258,6 +258,18 @@ TEST(PadDecoder, MappingHalfAxesInversionAndButtonsAsAxes) {
   EXPECT_TRUE(pressed(p).empty());
 }
 
+TEST(PadDecoder, MappingNamingControlsTheDeviceLacksReadsThemAsIdle) {
+  // The DirectInput pad has 4 axes, 12 buttons and one hat.
+  Expected<std::vector<PadMapping>> db = parse_gamecontrollerdb(
+      "03000000000000000000000000000000,Too Big,a:b200,leftx:a8,righttrigger:a250,dpup:h3.1,b:b0,", "db");
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  PadDecoder d = decoder_for(testing::kDirectInputPad, &(*db)[0]);
+  const StandardPad p = decode_ok(d, direct_input(255, 255, 255, 255, 0, 0x0FFF));
+  EXPECT_EQ(pressed(p), std::vector<int>{pad::kB});
+  EXPECT_FLOAT_EQ(p.axes[pad::kLeftX], 0.0f);
+  EXPECT_FLOAT_EQ(p.axes[pad::kRightTrigger], 0.0f);
+}
+
 TEST(GameControllerDb, ParsesLinuxLinesAndSkipsTheRest) {
   Expected<std::vector<PadMapping>> db = parse_gamecontrollerdb(
       "# Game Controller DB\n"
