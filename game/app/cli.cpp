@@ -28,6 +28,7 @@ struct AllOptions {
   CaptureBenchOptions capture_bench;
   BandwidthBenchOptions bandwidth_bench;
   CaptureSimOptions capture_sim;
+  CalibrateOptions calibrate;
 };
 
 void add_demo(CLI::App& app, int& code, AllOptions& all) {
@@ -285,6 +286,25 @@ void add_acquire(CLI::App& app, int& code, AllOptions& all) {
   c->add_option("--seconds", o->seconds, "live sources: stop after this long")->check(CLI::Range(0, 86400));
   c->add_flag("--json", o->json, "one JSON object per symbol edge");
   c->callback([o, &code] { code = run_symbolize(*o); });
+
+  CalibrateOptions* k = &all.calibrate;
+  auto* cal = app.add_subcommand("calibrate", "calibrate a camera from board images (or --synthetic N) into a rig file");
+  cal->add_option("--board", k->board, "chessboard or charuco")->check(CLI::IsMember({"chessboard", "charuco"}));
+  cal->add_option("--squares", k->squares, "squares along x and y, WxH (9x6)");
+  cal->add_option("--square-mm", k->square_mm, "printed square side")->check(CLI::PositiveNumber);
+  cal->add_option("--marker-mm", k->marker_mm, "charuco marker side")->check(CLI::PositiveNumber);
+  cal->add_option("--dictionary", k->dictionary, "charuco: OpenCV predefined dictionary (0: DICT_4X4_50)")
+      ->check(CLI::Range(0, 20));
+  cal->add_option("--images", k->images, "a directory or a glob of board images");
+  cal->add_option("--world-pose-image", k->world_pose_image, "the board on the floor at the world origin")
+      ->check(CLI::ExistingFile);
+  cal->add_option("--name", k->name, "camera name in the rig file");
+  cal->add_option("--synthetic", k->synthetic, "calibrate N rendered views of a virtual camera")
+      ->check(CLI::Range(0, 200));
+  cal->add_option("--seed", k->seed, "synthetic noise seed");
+  cal->add_option("--write-images", k->write_images, "synthetic: also write the views as PNGs here");
+  cal->add_option("--out", k->out, "rig file to write");
+  cal->callback([k, &code] { code = run_calibrate(*k); });
 
   CaptureSimOptions* m = &all.capture_sim;
   auto* sim = app.add_subcommand(

@@ -17,6 +17,7 @@
 #include "game/render/context.h"
 #include "game/render/image.h"
 #include "game/ui/hud.h"
+#include "game/ui/hid_input.h"
 #include "game/ui/input.h"
 #include "net/transport.h"
 #include "rhp/symbol/transfer_rules.h"
@@ -154,6 +155,12 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     std::fprintf(stderr, "%s: %s\n", cmd, input.error().message.c_str());
     return 1;
   }
+  // Gamepads GLFW does not know (no evdev access, no mapping) are read raw
+  // through hidapi; while GLFW has a gamepad, it is the one in use.
+  auto hid = game::ui::HidInput::create(input.value().mapper());
+  if (!hid.ok()) std::fprintf(stderr, "%s: no HID gamepads: %s\n", cmd, hid.error().message.c_str());
+  std::vector<game::ui::DeviceEvent> devices;
+  int glfw_pads = 0;
 
   using clock = std::chrono::steady_clock;
   constexpr double kTick = 1.0 / game::sim::kTicksPerSecond;
@@ -185,7 +192,10 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
 
   while (!context.value().should_close()) {
     symbols.clear();
-    input.value().poll(symbols);
+    devices.clear();
+    input.value().poll(symbols, &devices);
+    for (const auto& d : devices) glfw_pads += d.kind == game::ui::DeviceEvent::Kind::connected ? 1 : -1;
+    if (hid.ok() && glfw_pads <= 0) hid.value().poll(net::steady_clock_us(), symbols);
     body.poll(symbols);
     if (local >= 0)
       for (const auto& sym : symbols) game.submit(sym);
@@ -220,7 +230,10 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     model.prompt = local >= 0 ? sim.prompt_of(local) : std::string();
     model.script_line = last_line(sim.screen_text());
     model.input_source =
-        local < 0 ? std::string("watching") : body.active() ? body.source() : input.value().source();
+        local < 0                                        ? std::string("watching")
+        : body.active()                                  ? body.source()
+        : hid.ok() && glfw_pads <= 0 && hid.value().source() != "none" ? hid.value().source()
+                                                                        : input.value().source();
     model.network = game.network();
     model.feedback.assign(feedback.begin(), feedback.end());
     model.result = sim.finished() ? sim.result() : std::string();

@@ -44,6 +44,7 @@ struct Track {
   glm::dvec3 velocity{0.0};
   std::int64_t seen_us = 0;
   bool tracked = false;
+  bool ever_seen = false;
   OneEuroFilter filter;
 };
 
@@ -89,14 +90,20 @@ struct CameraRig::State {
   std::vector<bool> head_without_face;
   std::vector<ViewObservation> observations;
 
+  // Where a point should be now: its track moved on by its velocity (for at
+  // most 0.2 s); a lost point is searched for where it was last seen, one never
+  // seen where the rest pose has it.
   glm::dvec3 predicted(RigPoint p, std::int64_t t_us) const {
     const Track& tr = tracks[static_cast<int>(p)];
-    if (!tr.tracked) return rest_point(p, body);
+    if (!tr.tracked) return tr.ever_seen ? tr.position : rest_point(p, body);
     const double dt = std::clamp(static_cast<double>(t_us - tr.seen_us) * 1e-6, 0.0, 0.2);
     return tr.position + tr.velocity * dt;
   }
+  // Hands move fastest (a hand thrown up crosses a metre in a third of a
+  // second), so their gate is wider.
   double gate(RigPoint p) const {
-    return tracks[static_cast<int>(p)].tracked ? options.gate_px : options.acquire_gate_px;
+    if (!tracks[static_cast<int>(p)].tracked) return options.acquire_gate_px;
+    return p == RigPoint::left_hand || p == RigPoint::right_hand ? options.hand_gate_px : options.gate_px;
   }
 
   // Assigns up to blobs.count blobs to `points`, each blob to at most one point,
@@ -200,6 +207,7 @@ const CameraBlobs& CameraRig::last_blobs(int i) const { return s_->blobs[static_
 void CameraRig::reset() {
   for (Track& t : s_->tracks) {
     t.tracked = false;
+    t.ever_seen = false;
     t.filter.reset();
   }
   s_->facing.tracked = false;
@@ -333,6 +341,7 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       tr.position = x;
       tr.seen_us = t_us;
       tr.tracked = true;
+      tr.ever_seen = true;
     } else if (tr.tracked && t_us - tr.seen_us > kLostAfterUs) {
       tr.tracked = false;
       tr.filter.reset();
@@ -476,6 +485,25 @@ Status CameraRig::learn_from_calibration_pose(std::span<const ImageView> images,
     return fail("acquire: the rig has " + std::to_string(n) + " cameras but the calibration pose has " +
                 std::to_string(images.size()) + " images");
   }
+  // First the height, from the head as the current colours see it (skin is
+  // the default's, which fits most people), so the colours are sampled where
+  // this person's body is.
+  reset();
+  body::BodyFrame frame;
+  for (int k = 0; k < 3; ++k) {
+    if (Status st = process(images, k, frame); !st.ok()) return st;
+  }
+  reset();
+  if (frame[Joint::head].confidence < 1.0f) {
+    return fail("acquire: the calibration pose: fewer than two cameras see the head, so the height is unknown");
+  }
+  const double height = (frame[Joint::head].position.y - feet_at.y) / kHeadCentreOfHeight;
+  if (!(height > 0.5 && height < 2.5)) {
+    return fail("acquire: the calibration pose gives a height of " + std::to_string(height) +
+                " m; is the person standing at the given spot?");
+  }
+  s.body.height_m = height;
+
   // Where to sample each colour on the T-posed default body: the middle of the
   // chest, the thighs, the shoes; the forehead and the backs of the hands.
   struct Spot {
@@ -518,21 +546,6 @@ Status CameraRig::learn_from_calibration_pose(std::span<const ImageView> images,
   }
   s.colours = learned;
   for (BlobTracker& t : s.trackers) t.set_colours(learned);
-  // The height, from the head this pose puts where the default body's is.
-  reset();
-  body::BodyFrame frame;
-  for (int k = 0; k < 3; ++k) {
-    if (Status st = process(images, k, frame); !st.ok()) return st;
-  }
-  if (frame[Joint::head].confidence < 1.0f) {
-    return fail("acquire: the calibration pose: fewer than two cameras see the head, so the height is unknown");
-  }
-  const double height = (frame[Joint::head].position.y - feet_at.y) / kHeadCentreOfHeight;
-  if (!(height > 0.5 && height < 2.5)) {
-    return fail("acquire: the calibration pose gives a height of " + std::to_string(height) +
-                " m; is the person standing at the given spot?");
-  }
-  s.body.height_m = height;
   reset();
   return {};
 }

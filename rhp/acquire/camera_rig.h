@@ -40,7 +40,8 @@ struct RigOptions {
   // How far (pixels at the camera's resolution) a blob may be from where its
   // joint was predicted and still be that joint.
   double gate_px = 90.0;
-  // The first frames (and after a loss) search the whole image.
+  double hand_gate_px = 160.0;
+  // The first frames (and after a loss) search most of the image.
   double acquire_gate_px = 400.0;
   // A triangulated joint whose views disagree by more than this is refit without the worst view.
   double outlier_px = 4.0;

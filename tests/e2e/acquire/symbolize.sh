@@ -17,7 +17,7 @@ expect_script() {
   local last=0
   for want in 'pointing(P1)' 'hands_up' 'head_turn(P4)' 'pointing(P4)' 'raise_hand(right)' 'pointing(P2)'; do
     local line
-    line=$(grep -n "\"edge\":\"start\".*\"symbol\":\"$(printf '%s' "$want" | sed 's/[()]/\\&/g')\"" "$file" | head -1 | cut -d: -f1 || true)
+    line=$(grep -n -F "\"symbol\":\"$want\"" "$file" | grep -F '"edge":"start"' | head -1 | cut -d: -f1 || true)
     if [ -z "$line" ]; then
       echo "FAIL: no start of $want in $file"; cat "$file"; exit 1
     fi
@@ -58,7 +58,7 @@ case "$mode" in
       --input camera:missing.avi@sim/cameras-none.yaml --input bvh:sim/performance.bvh >play.out 2>play.err
     grep -q "left out" play.err || { echo "FAIL: the broken camera was not reported"; cat play.err; exit 1; }
     grep -q "P1 from the body input" play.out || { echo "FAIL: no body input"; head -3 play.out; exit 1; }
-    grep -q "pointing(P1)\|pointing" play.out || { echo "FAIL: P1 never pointed"; cat play.out; exit 1; }
+    grep -q "do        P1 points at" play.out || { echo "FAIL: P1 never pointed"; cat play.out; exit 1; }
     echo "ok: the game ran on the BVH after the camera failed"
     ;;
 esac
