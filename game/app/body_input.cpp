@@ -62,16 +62,16 @@ Expected<std::unique_ptr<acquire::BodySource>> open_body_source(const std::strin
     if (!frames.ok()) return frames.error();
     auto rig = acquire::CameraRig::create(std::move(cams).value());
     if (!rig.ok()) return rig.error();
-    auto live = acquire::LiveCameraRig::start(std::move(frames).value(), std::move(rig).value(), std::move(clock_us),
-                                              true);
+    auto live = acquire::LiveCameraRig::start(std::move(frames).value(), std::move(rig).value(),
+                                              std::move(clock_us), true);
     if (!live.ok()) return live.error();
     return std::unique_ptr<acquire::BodySource>(std::move(live).value());
   }
   return fail("input \"" + spec + "\": unknown kind \"" + kind + "\"; the forms are " + kForms);
 }
 
-std::vector<symbol::ViewTarget> screen_view(const std::vector<std::pair<symbol::ParticipantId, glm::vec2>>& pixels,
-                                            int width, int height) {
+std::vector<symbol::ViewTarget> screen_view(
+    const std::vector<std::pair<symbol::ParticipantId, glm::vec2>>& pixels, int width, int height) {
   constexpr float kScreenW = 0.53f, kScreenH = 0.30f, kDistance = 0.65f;
   std::vector<symbol::ViewTarget> view;
   for (const auto& [who, px] : pixels) {

@@ -31,8 +31,8 @@ Expected<std::unique_ptr<acquire::BodySource>> open_body_source(const std::strin
 // Where each participant appears to a person sitting in front of a screen
 // showing them at these pixels: the direction from the eye, 0.65 m from a
 // 0.53 x 0.30 m screen (a 24" monitor), in the site frame.
-std::vector<symbol::ViewTarget> screen_view(const std::vector<std::pair<symbol::ParticipantId, glm::vec2>>& pixels,
-                                            int width, int height);
+std::vector<symbol::ViewTarget> screen_view(
+    const std::vector<std::pair<symbol::ParticipantId, glm::vec2>>& pixels, int width, int height);
 
 class BodyInput {
  public:

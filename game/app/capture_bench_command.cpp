@@ -60,11 +60,13 @@ Expected<LoopFrames> render_loop(int cameras, int max_frames, double fps) {
   f.view = loop.value()->view_targets();
   f.script = spec.script;
   f.fps = fps;
-  const int n = max_frames > 0 ? std::min(max_frames, loop.value()->frame_count()) : loop.value()->frame_count();
+  const int n =
+      max_frames > 0 ? std::min(max_frames, loop.value()->frame_count()) : loop.value()->frame_count();
   f.images.resize(static_cast<std::size_t>(n));
   f.truth.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
-    if (Status st = loop.value()->render(k, f.images[static_cast<std::size_t>(k)], f.truth[static_cast<std::size_t>(k)]);
+    if (Status st = loop.value()->render(k, f.images[static_cast<std::size_t>(k)],
+                                         f.truth[static_cast<std::size_t>(k)]);
         !st.ok())
       return st.error();
   }
@@ -158,7 +160,8 @@ double time_rig(const LoopFrames& f, int cameras, double min_time_s, int& frames
   body::BodyFrame out;
   frames_done = 0;
   std::vector<std::vector<acquire::ImageView>> views;
-  for (std::size_t k = 0; k < f.images.size(); ++k) views.push_back(views_of(f, static_cast<int>(k), cameras));
+  for (std::size_t k = 0; k < f.images.size(); ++k)
+    views.push_back(views_of(f, static_cast<int>(k), cameras));
   const auto t0 = Clock::now();
   double elapsed = 0.0;
   std::int64_t t_us = 0;
@@ -203,7 +206,8 @@ int run_capture_bench(const CaptureBenchOptions& o) {
   auto acc3 = run_rig(f, 3);
   auto acc2 = run_rig(f, 2);
   if (!acc3.ok() || !acc2.ok()) {
-    std::fprintf(stderr, "rhp bench capture: %s\n", (acc3.ok() ? acc2.error() : acc3.error()).message.c_str());
+    std::fprintf(stderr, "rhp bench capture: %s\n",
+                 (acc3.ok() ? acc2.error() : acc3.error()).message.c_str());
     return 1;
   }
   const PointingDelay early = pointing_delay(f, acc3.value().frames, true);
@@ -216,26 +220,31 @@ int run_capture_bench(const CaptureBenchOptions& o) {
         "\"fps_2_cameras\":%.1f,\"ms_per_camera_frame\":%.3f,\"floor_ms_per_frame\":%.3f,"
         "\"error_mean_m_3cams\":%.4f,\"error_p95_m_3cams\":%.4f,\"error_mean_m_2cams\":%.4f,"
         "\"error_p95_m_2cams\":%.4f,\"solved_error_mean_m\":%.4f,\"solved_error_p95_m\":%.4f,"
-        "\"pointing_found\":%d,\"pointing_gestures\":%d,\"pointing_wrong_early\":%d,\"pointing_wrong_late\":%d,"
+        "\"pointing_found\":%d,\"pointing_gestures\":%d,\"pointing_wrong_early\":%d,\"pointing_wrong_late\":%"
+        "d,"
         "\"pointing_delay_median_s_early\":%.3f,\"pointing_delay_median_s_late\":%.3f}\n",
-        f.width, f.height, f.images.size(), fps1, fps2, 1e3 / fps2 / 2.0, floor_ms, mean(acc3.value().tracked),
-        percentile(acc3.value().tracked, 0.95), mean(acc2.value().tracked), percentile(acc2.value().tracked, 0.95),
-        mean(acc3.value().solved), percentile(acc3.value().solved, 0.95), early.found, early.gestures, early.wrong,
-        late.wrong, percentile(early.delays_s, 0.5), percentile(late.delays_s, 0.5));
+        f.width, f.height, f.images.size(), fps1, fps2, 1e3 / fps2 / 2.0, floor_ms,
+        mean(acc3.value().tracked), percentile(acc3.value().tracked, 0.95), mean(acc2.value().tracked),
+        percentile(acc2.value().tracked, 0.95), mean(acc3.value().solved),
+        percentile(acc3.value().solved, 0.95), early.found, early.gestures, early.wrong, late.wrong,
+        percentile(early.delays_s, 0.5), percentile(late.delays_s, 0.5));
   } else {
-    std::printf("capture rig on the closed loop (%zu frames, %dx%d, one core)\n", f.images.size(), f.width, f.height);
+    std::printf("capture rig on the closed loop (%zu frames, %dx%d, one core)\n", f.images.size(), f.width,
+                f.height);
     std::printf("  1 camera : %7.1f frames/s\n", fps1);
-    std::printf("  2 cameras: %7.1f frames/s (%.2f ms per camera frame; the bare blob front end costs %.2f ms)\n", fps2,
-                1e3 / fps2 / 2.0, floor_ms);
+    std::printf(
+        "  2 cameras: %7.1f frames/s (%.2f ms per camera frame; the bare blob front end costs %.2f ms)\n",
+        fps2, 1e3 / fps2 / 2.0, floor_ms);
     std::printf("  joint error, 3 cameras: mean %.1f mm, p95 %.1f mm (head, torso, hands, feet)\n",
                 mean(acc3.value().tracked) * 1e3, percentile(acc3.value().tracked, 0.95) * 1e3);
     std::printf("  joint error, 2 cameras: mean %.1f mm, p95 %.1f mm\n", mean(acc2.value().tracked) * 1e3,
                 percentile(acc2.value().tracked, 0.95) * 1e3);
-    std::printf("  elbows and knees (IK), 3 cameras: mean %.1f mm, p95 %.1f mm\n", mean(acc3.value().solved) * 1e3,
-                percentile(acc3.value().solved, 0.95) * 1e3);
-    std::printf("  pointing: %d of %d found; median delay from gesture start %.0f ms early, %.0f ms without\n",
-                early.found, early.gestures, percentile(early.delays_s, 0.5) * 1e3,
-                percentile(late.delays_s, 0.5) * 1e3);
+    std::printf("  elbows and knees (IK), 3 cameras: mean %.1f mm, p95 %.1f mm\n",
+                mean(acc3.value().solved) * 1e3, percentile(acc3.value().solved, 0.95) * 1e3);
+    std::printf(
+        "  pointing: %d of %d found; median delay from gesture start %.0f ms early, %.0f ms without\n",
+        early.found, early.gestures, percentile(early.delays_s, 0.5) * 1e3,
+        percentile(late.delays_s, 0.5) * 1e3);
   }
   return 0;
 }
@@ -249,7 +258,8 @@ int run_bandwidth_bench(const BandwidthBenchOptions& o) {
   }
   const symbol::Situation* situation = rules.value().situation(o.situation);
   if (!situation) {
-    std::fprintf(stderr, "rhp bench bandwidth: %s has no situation \"%s\"\n", rules_path.c_str(), o.situation.c_str());
+    std::fprintf(stderr, "rhp bench bandwidth: %s has no situation \"%s\"\n", rules_path.c_str(),
+                 o.situation.c_str());
     return 2;
   }
   // The session's body frames.
@@ -284,15 +294,16 @@ int run_bandwidth_bench(const BandwidthBenchOptions& o) {
       return 1;
     }
     frames.resize(static_cast<std::size_t>(performer.value()->frame_count()));
-    for (int k = 0; k < performer.value()->frame_count(); ++k) performer.value()->pose(k, frames[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < performer.value()->frame_count(); ++k)
+      performer.value()->pose(k, frames[static_cast<std::size_t>(k)]);
   }
   if (frames.size() < 2) {
     std::fprintf(stderr, "rhp bench bandwidth: the session has fewer than two frames\n");
     return 1;
   }
   const double capture_hz = o.capture_hz > 0.0 ? o.capture_hz : source_hz;
-  const double seconds = static_cast<double>(frames.back().timestamp_us - frames.front().timestamp_us) * 1e-6 +
-                         1.0 / source_hz;
+  const double seconds =
+      static_cast<double>(frames.back().timestamp_us - frames.front().timestamp_us) * 1e-6 + 1.0 / source_hz;
 
   // What the site sends: the symbolizer's edges, packed per sim tick (30 Hz)
   // as the lockstep carries them, plus raw parts where the situation says so.
@@ -319,7 +330,8 @@ int run_bandwidth_bench(const BandwidthBenchOptions& o) {
     pending.clear();
   };
   for (const body::BodyFrame& b : frames) {
-    const auto t = static_cast<std::int64_t>(std::floor(static_cast<double>(b.timestamp_us) * 1e-6 * kTickHz));
+    const auto t =
+        static_cast<std::int64_t>(std::floor(static_cast<double>(b.timestamp_us) * 1e-6 * kTickHz));
     if (t != tick) {
       flush();
       for (std::int64_t k = tick + 1; k <= t; ++k) raw_bytes += raw.update(*situation, k, b).size();
@@ -340,7 +352,8 @@ int run_bandwidth_bench(const BandwidthBenchOptions& o) {
   const double raw_per_s = 15.0 * 3.0 * 4.0 * capture_hz;  // 15 joints x 3 float32 coordinates per frame
   if (o.json) {
     std::printf(
-        "{\"benchmark\":\"bandwidth\",\"source\":\"%s\",\"situation\":\"%s\",\"seconds\":%.2f,\"capture_hz\":%.1f,"
+        "{\"benchmark\":\"bandwidth\",\"source\":\"%s\",\"situation\":\"%s\",\"seconds\":%.2f,\"capture_hz\":"
+        "%.1f,"
         "\"symbol_edges\":%llu,\"symbol_messages\":%llu,\"symbol_only_bytes\":%llu,\"raw_part_bytes\":%llu,"
         "\"symbol_bytes_per_s\":%.2f,\"raw_bytes_per_s\":%.1f,\"ratio\":%.6f,\"ratio_percent\":%.4f}\n",
         source.c_str(), o.situation.c_str(), seconds, capture_hz, static_cast<unsigned long long>(edge_count),
@@ -349,9 +362,11 @@ int run_bandwidth_bench(const BandwidthBenchOptions& o) {
         100.0 * sent_per_s / raw_per_s);
   } else {
     std::printf("session: %s, %.1f s, situation %s\n", source.c_str(), seconds, o.situation.c_str());
-    std::printf("  symbol stream: %llu edges in %llu messages, %llu B symbols + %llu B raw parts = %.1f B/s\n",
-                static_cast<unsigned long long>(edge_count), static_cast<unsigned long long>(messages),
-                static_cast<unsigned long long>(symbol_bytes), static_cast<unsigned long long>(raw_bytes), sent_per_s);
+    std::printf(
+        "  symbol stream: %llu edges in %llu messages, %llu B symbols + %llu B raw parts = %.1f B/s\n",
+        static_cast<unsigned long long>(edge_count), static_cast<unsigned long long>(messages),
+        static_cast<unsigned long long>(symbol_bytes), static_cast<unsigned long long>(raw_bytes),
+        sent_per_s);
     std::printf("  raw capture  : 15 joints x 3 x 4 B at %.0f Hz = %.0f B/s\n", capture_hz, raw_per_s);
     std::printf("  ratio        : %.3f %% (the paper reports 0.35 %%)\n", 100.0 * sent_per_s / raw_per_s);
   }
@@ -391,7 +406,8 @@ int run_capture_sim(const CaptureSimOptions& o) {
     }
     std::ofstream script(o.out_dir + "/script.jsonl");
     for (const ScriptedGesture& g : spec.script) {
-      script << "{\"action\":\"" << g.action << "\",\"target\":" << (g.target ? std::to_string(*g.target) : "null")
+      script << "{\"action\":\"" << g.action
+             << "\",\"target\":" << (g.target ? std::to_string(*g.target) : "null")
              << ",\"start\":" << g.start_s << ",\"end\":" << g.end_s << "}\n";
     }
     if (!script) {
@@ -417,7 +433,8 @@ int run_capture_sim(const CaptureSimOptions& o) {
       return 1;
     }
     for (std::size_t k = 0; k < f.images.size(); ++k) {
-      if (Status st = rec.value().write(views_of(f, static_cast<int>(k), o.cameras)[static_cast<std::size_t>(c)]);
+      if (Status st =
+              rec.value().write(views_of(f, static_cast<int>(k), o.cameras)[static_cast<std::size_t>(c)]);
           !st.ok()) {
         std::fprintf(stderr, "rhp capture-sim: %s\n", st.error().message.c_str());
         return 1;
@@ -429,7 +446,8 @@ int run_capture_sim(const CaptureSimOptions& o) {
     return 1;
   }
   std::printf(
-      "rhp capture-sim: %zu frames from %d cameras in %s (camera<N>.avi, cameras.yaml, performance.bvh, script.jsonl)\n",
+      "rhp capture-sim: %zu frames from %d cameras in %s (camera<N>.avi, cameras.yaml, performance.bvh, "
+      "script.jsonl)\n",
       f.images.size(), o.cameras, o.out_dir.c_str());
   return 0;
 }

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <glm/geometric.hpp>
-#include <glm/gtc/quaternion.hpp>
 #include <cstdio>
 #include <functional>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/euler_angles.hpp>
 #include <numbers>
@@ -25,9 +25,8 @@ glm::vec3 at(const body::ModelTransform& t, glm::vec3 local) { return t.translat
 
 std::vector<ScriptedGesture> default_capture_script() {
   return {
-      {"pointing", 1, 1.5, 3.0},         {"hands_up", std::nullopt, 4.0, 5.5},
-      {"head_turn", 4, 6.5, 8.0},        {"pointing", 4, 9.0, 10.5},
-      {"raise_right_hand", std::nullopt, 11.5, 12.7}, {"pointing", 2, 13.5, 15.0},
+      {"pointing", 1, 1.5, 3.0},  {"hands_up", std::nullopt, 4.0, 5.5},           {"head_turn", 4, 6.5, 8.0},
+      {"pointing", 4, 9.0, 10.5}, {"raise_right_hand", std::nullopt, 11.5, 12.7}, {"pointing", 2, 13.5, 15.0},
   };
 }
 
@@ -46,13 +45,13 @@ std::vector<symbol::ViewTarget> front_row_view(int participants) {
   const glm::vec3 eye(0.0f, 1.63f, 0.0f);
   std::vector<symbol::ViewTarget> view;
   for (std::size_t p = 1; p < layout.size(); ++p)
-    view.push_back(symbol::ViewTarget{static_cast<symbol::ParticipantId>(p), glm::normalize(layout[p] - eye)});
+    view.push_back(
+        symbol::ViewTarget{static_cast<symbol::ParticipantId>(p), glm::normalize(layout[p] - eye)});
   return view;
 }
 
-Expected<std::unique_ptr<ScriptedPerformer>> ScriptedPerformer::create(const CaptureLoopSpec& spec,
-                                                                       const SiteModels& models,
-                                                                       const game::present::PackLibrary& library) {
+Expected<std::unique_ptr<ScriptedPerformer>> ScriptedPerformer::create(
+    const CaptureLoopSpec& spec, const SiteModels& models, const game::present::PackLibrary& library) {
   if (spec.participants < 2 || spec.participants > 9) return fail("capture loop: 2 to 9 participants");
   if (!(spec.fps > 0.0 && spec.fps <= 240.0)) return fail("capture loop: a frame rate of 0..240 fps");
   std::unique_ptr<ScriptedPerformer> p(new ScriptedPerformer());
@@ -134,13 +133,27 @@ void ScriptedPerformer::pose(int k, body::BodyFrame& truth) {
 Status ScriptedPerformer::write_bvh(const std::string& path) {
   using body::Bone;
   // The body's bones in hierarchy order (parents first), and the end of each chain.
-  const std::vector<Bone> bones = {Bone::hips,           Bone::spine,          Bone::chest,
-                                   Bone::upper_chest,    Bone::neck,           Bone::head,
-                                   Bone::left_shoulder,  Bone::left_upper_arm, Bone::left_lower_arm,
-                                   Bone::left_hand,      Bone::right_shoulder, Bone::right_upper_arm,
-                                   Bone::right_lower_arm, Bone::right_hand,    Bone::left_upper_leg,
-                                   Bone::left_lower_leg, Bone::left_foot,      Bone::left_toes,
-                                   Bone::right_upper_leg, Bone::right_lower_leg, Bone::right_foot,
+  const std::vector<Bone> bones = {Bone::hips,
+                                   Bone::spine,
+                                   Bone::chest,
+                                   Bone::upper_chest,
+                                   Bone::neck,
+                                   Bone::head,
+                                   Bone::left_shoulder,
+                                   Bone::left_upper_arm,
+                                   Bone::left_lower_arm,
+                                   Bone::left_hand,
+                                   Bone::right_shoulder,
+                                   Bone::right_upper_arm,
+                                   Bone::right_lower_arm,
+                                   Bone::right_hand,
+                                   Bone::left_upper_leg,
+                                   Bone::left_lower_leg,
+                                   Bone::left_foot,
+                                   Bone::left_toes,
+                                   Bone::right_upper_leg,
+                                   Bone::right_lower_leg,
+                                   Bone::right_foot,
                                    Bone::right_toes};
   const body::Skeleton& sk = body::Skeleton::default_humanoid();
   std::string text = "HIERARCHY\n";
@@ -149,12 +162,14 @@ Status ScriptedPerformer::write_bvh(const std::string& path) {
     const std::string pad(static_cast<std::size_t>(depth) * 2, ' ');
     const glm::vec3 o = sk.rest_offset[static_cast<std::size_t>(body::index(b))];
     char line[160];
-    text += pad + (b == Bone::hips ? "ROOT " : "JOINT ") + std::string(body::vrm_name(b)) + "\n" + pad + "{\n";
+    text +=
+        pad + (b == Bone::hips ? "ROOT " : "JOINT ") + std::string(body::vrm_name(b)) + "\n" + pad + "{\n";
     std::snprintf(line, sizeof line, "%s  OFFSET %.5f %.5f %.5f\n", pad.c_str(), static_cast<double>(o.x),
                   static_cast<double>(o.y), static_cast<double>(o.z));
     text += line;
-    text += pad + (b == Bone::hips ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-                                   : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
+    text +=
+        pad + (b == Bone::hips ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                               : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
     bool leaf = true;
     for (Bone c : bones) {
       if (body::parent(c) == b) {
@@ -201,10 +216,12 @@ Status ScriptedPerformer::write_bvh(const std::string& path) {
 
 CaptureLoop::~CaptureLoop() = default;
 
-Expected<std::unique_ptr<CaptureLoop>> CaptureLoop::create(const CaptureLoopSpec& spec, const SiteModels& models,
+Expected<std::unique_ptr<CaptureLoop>> CaptureLoop::create(const CaptureLoopSpec& spec,
+                                                           const SiteModels& models,
                                                            const game::present::PackLibrary& library,
                                                            const game::render::Context& context) {
-  if (spec.cameras < 1 || spec.cameras > 3) return fail("capture loop: 1 to 3 cameras, not " + std::to_string(spec.cameras));
+  if (spec.cameras < 1 || spec.cameras > 3)
+    return fail("capture loop: 1 to 3 cameras, not " + std::to_string(spec.cameras));
   if (context.width() != spec.width || context.height() != spec.height) {
     return fail("capture loop: the render context is " + std::to_string(context.width()) + "x" +
                 std::to_string(context.height()) + ", the cameras " + std::to_string(spec.width) + "x" +
@@ -238,9 +255,9 @@ Expected<std::unique_ptr<CaptureLoop>> CaptureLoop::create(const CaptureLoopSpec
     view.target = glm::vec3(0.0f, 1.05f, 0.0f);
     view.fov_y_degrees = 52.0f;
     loop->views_.push_back(view);
-    loop->cameras_.push_back(acquire::camera_from_look_at("virtual" + std::to_string(c), spec.width, spec.height,
-                                                         view.fov_y_degrees, glm::dvec3(view.eye),
-                                                         glm::dvec3(view.target), glm::dvec3(view.up)));
+    loop->cameras_.push_back(acquire::camera_from_look_at(
+        "virtual" + std::to_string(c), spec.width, spec.height, view.fov_y_degrees, glm::dvec3(view.eye),
+        glm::dvec3(view.target), glm::dvec3(view.up)));
   }
   return loop;
 }
@@ -257,7 +274,8 @@ Status CaptureLoop::render_pose(const body::Pose& pose, std::vector<std::vector<
   return draw(presenter.value(), bgr);
 }
 
-Status CaptureLoop::draw(const game::present::AvatarPresenter& presenter, std::vector<std::vector<std::uint8_t>>& bgr) {
+Status CaptureLoop::draw(const game::present::AvatarPresenter& presenter,
+                         std::vector<std::vector<std::uint8_t>>& bgr) {
   game::render::AvatarDraw draw;
   draw.figure = gpu_.get();
   draw.palette = presenter.palette();
@@ -276,8 +294,9 @@ Status CaptureLoop::draw(const game::present::AvatarPresenter& presenter, std::v
     const game::render::Image image = context_->read_pixels();
     std::vector<std::uint8_t>& out = bgr[c];
     out.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
-    for (std::size_t i = 0, n = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height); i < n;
-         ++i) {
+    for (std::size_t i = 0,
+                     n = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+         i < n; ++i) {
       out[i * 3 + 0] = image.rgba[i * 4 + 2];
       out[i * 3 + 1] = image.rgba[i * 4 + 1];
       out[i * 3 + 2] = image.rgba[i * 4 + 0];

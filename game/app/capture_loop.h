@@ -40,7 +40,7 @@ struct CaptureLoopSpec {
   std::vector<ScriptedGesture> script;
   // The pointing game's room at this site: the other participants appear in
   // front of the person, on a row 2.5 m away (their chest height, 1.3 m).
-  int participants = 5;  // the person is participant 0
+  int participants = 5;       // the person is participant 0
   bool draw_scenery = false;  // a plain backdrop, as a capture room has
 };
 
@@ -53,7 +53,8 @@ std::vector<ScriptedGesture> default_capture_script();
 // No GL: `rhp bench bandwidth` and `rhp symbolize --scripted` use it headless.
 class ScriptedPerformer {
  public:
-  static Expected<std::unique_ptr<ScriptedPerformer>> create(const CaptureLoopSpec& spec, const SiteModels& models,
+  static Expected<std::unique_ptr<ScriptedPerformer>> create(const CaptureLoopSpec& spec,
+                                                             const SiteModels& models,
                                                              const game::present::PackLibrary& library);
   int frame_count() const { return frame_count_; }
   const std::vector<symbol::ViewTarget>& view_targets() const { return view_targets_; }

@@ -119,8 +119,10 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
 
   CaptureBenchOptions* cb = &all.capture_bench;
   auto* cap = bench->add_subcommand(
-      "capture", "camera rig frames per second on one core (1 and 2 cameras) and joint error on the closed loop");
-  cap->add_option("--frames", cb->frames, "frames of the closed loop rendered and timed")->check(CLI::Range(10, 5000));
+      "capture",
+      "camera rig frames per second on one core (1 and 2 cameras) and joint error on the closed loop");
+  cap->add_option("--frames", cb->frames, "frames of the closed loop rendered and timed")
+      ->check(CLI::Range(10, 5000));
   cap->add_option("--min-time", cb->min_time_s, "seconds per measurement");
   cap->add_flag("--json", cb->json, "one JSON object");
   cap->callback([cb, &code] { code = run_capture_bench(*cb); });
@@ -128,7 +130,8 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
   BandwidthBenchOptions* bw = &all.bandwidth_bench;
   auto* band = bench->add_subcommand(
       "bandwidth", "bytes per second of the symbol stream against raw motion capture for the same session");
-  band->add_option("file", bw->bvh, "a BVH session (default: the scripted performer)")->check(CLI::ExistingFile);
+  band->add_option("file", bw->bvh, "a BVH session (default: the scripted performer)")
+      ->check(CLI::ExistingFile);
   band->add_option("--situation", bw->situation, "the transfer rules' situation in force");
   band->add_option("--capture-hz", bw->capture_hz, "the raw stream's rate (default: the source's)");
   band->add_flag("--json", bw->json, "one JSON object");
@@ -221,9 +224,11 @@ void add_site_options(CLI::App* c, NetOptions* o) {
   c->add_flag("--headless", o->play.headless, "no window even with a display: print the transcript");
   c->add_option("--show-as", o->play.show_as, "with a window: show everyone as this pack at this site");
   c->add_option("--screenshot", o->play.screenshot, "with a window: write the last frame to this PNG");
-  c->add_option("--input", o->play.inputs,
-                "with a window: your body as input, tried in order: camera:SRC[+SRC]@cameras.yaml, vmc:PORT, bvh:FILE");
-  c->add_option("--situation", o->play.situation, "the transfer rules' situation your body input is sent under");
+  c->add_option(
+      "--input", o->play.inputs,
+      "with a window: your body as input, tried in order: camera:SRC[+SRC]@cameras.yaml, vmc:PORT, bvh:FILE");
+  c->add_option("--situation", o->play.situation,
+                "the transfer rules' situation your body input is sent under");
 }
 
 void add_net_common(CLI::App* c, NetOptions* o) {
@@ -273,12 +278,15 @@ void add_acquire(CLI::App& app, int& code, AllOptions& all) {
   auto* c = app.add_subcommand("symbolize",
                                "recognise symbols from a BVH file, cameras, video files or a VMC stream");
   c->add_option("file", o->bvh, "a BVH motion file")->check(CLI::ExistingFile);
-  c->add_option("--camera", o->cameras, "a camera (0, /dev/video0) or video file; once per calibrated camera");
+  c->add_option("--camera", o->cameras,
+                "a camera (0, /dev/video0) or video file; once per calibrated camera");
   c->add_option("--calibration", o->calibration, "the rig's cameras.yaml (rhp calibrate)");
-  c->add_option("--vmc", o->vmc_port, "receive the VMC protocol (OSC) on this UDP port")->check(CLI::Range(1, 65535));
+  c->add_option("--vmc", o->vmc_port, "receive the VMC protocol (OSC) on this UDP port")
+      ->check(CLI::Range(1, 65535));
   c->add_option("--bind", o->bind, "the VMC listener's address");
   c->add_flag("--scripted", o->scripted, "the closed loop's scripted performer (no cameras)");
-  c->add_option("--participants", o->participants, "the room: others on a row in front")->check(CLI::Range(2, 9));
+  c->add_option("--participants", o->participants, "the room: others on a row in front")
+      ->check(CLI::Range(2, 9));
   c->add_option("--situation", o->situation, "the transfer rules' situation in force, or all");
   c->add_option("--rules", o->rules, "a transfer rules file");
   c->add_flag("--no-early", o->no_early, "point only when the arm is fully extended");
@@ -288,8 +296,10 @@ void add_acquire(CLI::App& app, int& code, AllOptions& all) {
   c->callback([o, &code] { code = run_symbolize(*o); });
 
   CalibrateOptions* k = &all.calibrate;
-  auto* cal = app.add_subcommand("calibrate", "calibrate a camera from board images (or --synthetic N) into a rig file");
-  cal->add_option("--board", k->board, "chessboard or charuco")->check(CLI::IsMember({"chessboard", "charuco"}));
+  auto* cal = app.add_subcommand("calibrate",
+                                 "calibrate a camera from board images (or --synthetic N) into a rig file");
+  cal->add_option("--board", k->board, "chessboard or charuco")
+      ->check(CLI::IsMember({"chessboard", "charuco"}));
   cal->add_option("--squares", k->squares, "squares along x and y, WxH (9x6)");
   cal->add_option("--square-mm", k->square_mm, "printed square side")->check(CLI::PositiveNumber);
   cal->add_option("--marker-mm", k->marker_mm, "charuco marker side")->check(CLI::PositiveNumber);
@@ -308,8 +318,11 @@ void add_acquire(CLI::App& app, int& code, AllOptions& all) {
 
   CaptureSimOptions* m = &all.capture_sim;
   auto* sim = app.add_subcommand(
-      "capture-sim", "render the scripted performer from virtual cameras to video files and their calibration");
-  sim->add_option("--out", m->out_dir, "folder for camera<N>.avi, cameras.yaml, performance.bvh and script.jsonl")->required();
+      "capture-sim",
+      "render the scripted performer from virtual cameras to video files and their calibration");
+  sim->add_option("--out", m->out_dir,
+                  "folder for camera<N>.avi, cameras.yaml, performance.bvh and script.jsonl")
+      ->required();
   sim->add_option("--cameras", m->cameras, "virtual cameras")->check(CLI::Range(1, 3));
   sim->add_option("--fps", m->fps, "frames per second")->check(CLI::Range(5.0, 60.0));
   sim->add_flag("--bvh-only", m->bvh_only, "only the performance as BVH and the script (no rendering)");

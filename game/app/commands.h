@@ -156,10 +156,10 @@ struct SymbolizeOptions {
   bool scripted = false;             // the closed loop's scripted performer, without cameras
   int participants = 5;              // the room: the others on a row in front (front_row_view)
   std::string situation = "standing";  // of the transfer rules; "all": no filtering
-  std::string rules;                 // transfer rules file ("": the assets' default)
-  bool no_early = false;             // pointing only when the arm is fully extended
-  double unit_scale = 0.0;           // BVH metres per unit (0: infer)
-  int seconds = 0;                   // live sources: stop after this long (0: until the source ends)
+  std::string rules;                   // transfer rules file ("": the assets' default)
+  bool no_early = false;               // pointing only when the arm is fully extended
+  double unit_scale = 0.0;             // BVH metres per unit (0: infer)
+  int seconds = 0;                     // live sources: stop after this long (0: until the source ends)
   bool json = false;
 };
 int run_symbolize(const SymbolizeOptions& o);

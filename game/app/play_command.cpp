@@ -54,8 +54,8 @@ int run_play_headless(const PlayOptions& o, const SiteModels& models) {
   char header[256];
   std::snprintf(header, sizeof header, "rhp play: %s, %d participants (%s), seed %llu, bot errors %d/1000",
                 hw.value()->session().sim().scenario_info().name.c_str(), o.players,
-                person ? "P1 from the body input, bots the rest" : "all bots", static_cast<unsigned long long>(o.seed),
-                o.bot_error_per_mille);
+                person ? "P1 from the body input, bots the rest" : "all bots",
+                static_cast<unsigned long long>(o.seed), o.bot_error_per_mille);
   gc.header = header;
   SiteGame game(gc, models);
   net::SiteConfig sc;

@@ -16,8 +16,8 @@
 #include "game/app/site_assets.h"
 #include "game/render/context.h"
 #include "game/render/image.h"
-#include "game/ui/hud.h"
 #include "game/ui/hid_input.h"
+#include "game/ui/hud.h"
 #include "game/ui/input.h"
 #include "net/transport.h"
 #include "rhp/symbol/transfer_rules.h"
@@ -145,11 +145,13 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
       on_screen.emplace_back(static_cast<rhp::symbol::ParticipantId>(p), *px);
   }
   auto rules = rhp::symbol::load_transfer_rules(asset_dir() + "/transfer_rules/default.json");
-  const rhp::symbol::Situation* situation = rules.ok() ? rules.value().situation(settings.situation) : nullptr;
+  const rhp::symbol::Situation* situation =
+      rules.ok() ? rules.value().situation(settings.situation) : nullptr;
   if (!settings.inputs.empty() && situation == nullptr)
     std::fprintf(stderr, "%s: no transfer rules situation \"%s\"; sending every symbol\n", cmd,
                  settings.situation.c_str());
-  BodyInput body = BodyInput::open(settings.inputs, net::steady_clock_us, situation, screen_view(on_screen, w, h));
+  BodyInput body =
+      BodyInput::open(settings.inputs, net::steady_clock_us, situation, screen_view(on_screen, w, h));
   auto input = game::ui::GlfwInput::create(std::move(mapper).value());
   if (!input.ok()) {
     std::fprintf(stderr, "%s: %s\n", cmd, input.error().message.c_str());
@@ -229,11 +231,11 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     }
     model.prompt = local >= 0 ? sim.prompt_of(local) : std::string();
     model.script_line = last_line(sim.screen_text());
-    model.input_source =
-        local < 0                                        ? std::string("watching")
-        : body.active()                                  ? body.source()
-        : hid.ok() && glfw_pads <= 0 && hid.value().source() != "none" ? hid.value().source()
-                                                                        : input.value().source();
+    model.input_source = local < 0       ? std::string("watching")
+                         : body.active() ? body.source()
+                         : hid.ok() && glfw_pads <= 0 && hid.value().source() != "none"
+                             ? hid.value().source()
+                             : input.value().source();
     model.network = game.network();
     model.feedback.assign(feedback.begin(), feedback.end());
     model.result = sim.finished() ? sim.result() : std::string();

@@ -31,10 +31,11 @@ std::string json_line(const symbol::Recognized& r) {
   std::snprintf(buf, sizeof buf,
                 "{\"t\":%.3f,\"edge\":\"%s\",\"label\":\"%s\",\"form\":\"%s\",\"params\":[%d,%d,%d,%d],"
                 "\"symbol\":\"%s\",\"confidence\":%.2f}",
-                static_cast<double>(r.timestamp_us) * 1e-6, s.edge == symbol::Edge::start ? "start" : "release",
-                std::string(symbol::label_name(s.label)).c_str(), std::string(symbol::form_name(s.form)).c_str(),
-                s.param[0], s.param[1], s.param[2], s.param[3], symbol::to_string(s).c_str(),
-                static_cast<double>(r.confidence));
+                static_cast<double>(r.timestamp_us) * 1e-6,
+                s.edge == symbol::Edge::start ? "start" : "release",
+                std::string(symbol::label_name(s.label)).c_str(),
+                std::string(symbol::form_name(s.form)).c_str(), s.param[0], s.param[1], s.param[2],
+                s.param[3], symbol::to_string(s).c_str(), static_cast<double>(r.confidence));
   return buf;
 }
 
@@ -44,8 +45,8 @@ void print(const std::vector<symbol::Recognized>& edges, bool json, std::int64_t
     if (json) {
       std::printf("%s\n", json_line(r).c_str());
     } else {
-      std::printf("%8.3f  %s  (%.2f)\n", static_cast<double>(r.timestamp_us) * 1e-6, symbol::to_string(r.symbol).c_str(),
-                  static_cast<double>(r.confidence));
+      std::printf("%8.3f  %s  (%.2f)\n", static_cast<double>(r.timestamp_us) * 1e-6,
+                  symbol::to_string(r.symbol).c_str(), static_cast<double>(r.confidence));
     }
   }
   std::fflush(stdout);
@@ -57,9 +58,12 @@ void on_signal(int) { g_stop = 1; }
 }  // namespace
 
 int run_symbolize(const SymbolizeOptions& o) {
-  const int kinds = (o.bvh.empty() ? 0 : 1) + (o.cameras.empty() ? 0 : 1) + (o.vmc_port > 0 ? 1 : 0) + (o.scripted ? 1 : 0);
+  const int kinds =
+      (o.bvh.empty() ? 0 : 1) + (o.cameras.empty() ? 0 : 1) + (o.vmc_port > 0 ? 1 : 0) + (o.scripted ? 1 : 0);
   if (kinds != 1) {
-    std::fprintf(stderr, "rhp symbolize: give exactly one source: FILE.bvh, --camera (with --calibration), --vmc PORT or --scripted\n");
+    std::fprintf(stderr,
+                 "rhp symbolize: give exactly one source: FILE.bvh, --camera (with --calibration), --vmc "
+                 "PORT or --scripted\n");
     return 2;
   }
   // The transfer rules in force.
@@ -73,7 +77,8 @@ int run_symbolize(const SymbolizeOptions& o) {
   if (o.situation != "all") {
     situation = rules.value().situation(o.situation);
     if (!situation) {
-      std::fprintf(stderr, "rhp symbolize: %s has no situation \"%s\"\n", rules_path.c_str(), o.situation.c_str());
+      std::fprintf(stderr, "rhp symbolize: %s has no situation \"%s\"\n", rules_path.c_str(),
+                   o.situation.c_str());
       return 2;
     }
   }
@@ -110,7 +115,8 @@ int run_symbolize(const SymbolizeOptions& o) {
       return 1;
     }
     for (body::Joint j : clip.value().unmapped())
-      std::fprintf(stderr, "rhp symbolize: %s: no joint for %s\n", o.bvh.c_str(), std::string(body::joint_name(j)).c_str());
+      std::fprintf(stderr, "rhp symbolize: %s: no joint for %s\n", o.bvh.c_str(),
+                   std::string(body::joint_name(j)).c_str());
     for (int k = 0; k < clip.value().frame_count(); ++k) feed(clip.value().body_frame(k), 0);
     finish(0);
     return 0;
@@ -168,8 +174,8 @@ int run_symbolize(const SymbolizeOptions& o) {
       return 1;
     }
     if (cams.value().size() != o.cameras.size()) {
-      std::fprintf(stderr, "rhp symbolize: %s calibrates %zu cameras, %zu --camera given\n", o.calibration.c_str(),
-                   cams.value().size(), o.cameras.size());
+      std::fprintf(stderr, "rhp symbolize: %s calibrates %zu cameras, %zu --camera given\n",
+                   o.calibration.c_str(), cams.value().size(), o.cameras.size());
       return 2;
     }
     const int w = cams.value()[0].width, h = cams.value()[0].height;
@@ -187,14 +193,16 @@ int run_symbolize(const SymbolizeOptions& o) {
     // Video files are read as fast as the rig goes, stamped at the files' rate;
     // cameras on the clock.
     bool files = true;
-    for (const std::string& c : o.cameras) files = files && c.find_first_not_of("0123456789") != std::string::npos &&
-                                                  c.rfind("/dev/video", 0) != 0;
+    for (const std::string& c : o.cameras)
+      files =
+          files && c.find_first_not_of("0123456789") != std::string::npos && c.rfind("/dev/video", 0) != 0;
     auto frame_index = std::make_shared<std::int64_t>(0);
     std::function<std::int64_t()> clock = [files, fps, frame_index] {
       if (files) return static_cast<std::int64_t>(static_cast<double>((*frame_index)++) * 1e6 / fps);
       return net::steady_clock_us();
     };
-    auto live = acquire::LiveCameraRig::start(std::move(frames).value(), std::move(rig).value(), clock, false);
+    auto live =
+        acquire::LiveCameraRig::start(std::move(frames).value(), std::move(rig).value(), clock, false);
     if (!live.ok()) {
       std::fprintf(stderr, "rhp symbolize: %s\n", live.error().message.c_str());
       return 1;
@@ -202,7 +210,8 @@ int run_symbolize(const SymbolizeOptions& o) {
     rig_source = live.value().get();
     source = std::move(live).value();
   }
-  const bool file_clock = rig_source != nullptr && o.cameras[0].find_first_not_of("0123456789") != std::string::npos &&
+  const bool file_clock = rig_source != nullptr &&
+                          o.cameras[0].find_first_not_of("0123456789") != std::string::npos &&
                           o.cameras[0].rfind("/dev/video", 0) != 0;
   std::fprintf(stderr, "rhp symbolize: reading %s\n", source->name().c_str());
   std::vector<body::BodyFrame> frames;
@@ -222,7 +231,8 @@ int run_symbolize(const SymbolizeOptions& o) {
       for (const body::BodyFrame& f : frames) feed(f, file_clock ? 0 : origin);
       break;
     }
-    if (o.seconds > 0 && net::steady_clock_us() - origin > static_cast<std::int64_t>(o.seconds) * 1'000'000) break;
+    if (o.seconds > 0 && net::steady_clock_us() - origin > static_cast<std::int64_t>(o.seconds) * 1'000'000)
+      break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   finish(file_clock ? 0 : origin);

@@ -172,7 +172,7 @@ rhp::Status Renderer::draw(const Context& target, const FrameDesc& frame) {
   std::string problems;
 
   target.bind_target();
-  const glm::vec3 bg = frame.background ? *frame.background
+  const glm::vec3 bg = frame.background                  ? *frame.background
                        : frame.scene == SceneKind::stage ? kStageBackground
                                                          : kClassroomBackground;
   glClearColor(bg.r, bg.g, bg.b, 1.0f);

@@ -18,7 +18,8 @@ constexpr std::array<std::string_view, kBlobClassCount> kClassNames = {"skin", "
 cv::Mat wrap(const ImageView& image) {
   const int type = image.channels == 4 ? CV_8UC4 : image.channels == 3 ? CV_8UC3 : CV_8UC1;
   // OpenCV takes a non-const pointer but only reads the input here.
-  return cv::Mat(image.height, image.width, type, const_cast<std::uint8_t*>(image.pixels.data()), image.stride);
+  return cv::Mat(image.height, image.width, type, const_cast<std::uint8_t*>(image.pixels.data()),
+                 image.stride);
 }
 
 // inRange with hue wrap-around: two ranges OR'ed when lo > hi.
@@ -32,7 +33,9 @@ void in_range(const cv::Mat& hsv, const HsvRange& r, cv::Mat& mask, cv::Mat& scr
   cv::bitwise_or(mask, scratch, mask);
 }
 
-std::uint8_t clamp_u8(double v, double hi) { return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, static_cast<long>(hi))); }
+std::uint8_t clamp_u8(double v, double hi) {
+  return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, static_cast<long>(hi)));
+}
 
 }  // namespace
 
@@ -57,8 +60,9 @@ ColourModel ColourModel::defaults() {
 
 Expected<HsvRange> learn_range(std::span<const HsvSample> samples, std::string_view what) {
   if (samples.size() < kMinLearnSamples) {
-    return fail("acquire: cannot learn the colour of " + std::string(what) + ": " + std::to_string(samples.size()) +
-                " samples, need at least " + std::to_string(kMinLearnSamples) +
+    return fail("acquire: cannot learn the colour of " + std::string(what) + ": " +
+                std::to_string(samples.size()) + " samples, need at least " +
+                std::to_string(kMinLearnSamples) +
                 " (is the person standing in the calibration pose where the cameras see them?)");
   }
   // Hue lives on a circle of 180: centre the samples on their circular mean
@@ -113,8 +117,8 @@ Expected<HsvRange> learn_range(std::span<const HsvSample> samples, std::string_v
 void sample_hsv(const ImageView& image, glm::vec2 centre, int half, std::vector<HsvSample>& out) {
   if (image.channels != 3 && image.channels != 4) return;
   const int cx = static_cast<int>(std::lround(centre.x)), cy = static_cast<int>(std::lround(centre.y));
-  const cv::Rect window = cv::Rect(cx - half, cy - half, 2 * half + 1, 2 * half + 1) &
-                          cv::Rect(0, 0, image.width, image.height);
+  const cv::Rect window =
+      cv::Rect(cx - half, cy - half, 2 * half + 1, 2 * half + 1) & cv::Rect(0, 0, image.width, image.height);
   if (window.empty()) return;
   cv::Mat bgr;
   if (image.channels == 4) {
@@ -162,8 +166,8 @@ Status BlobTracker::detect(const ImageView& image, std::string_view source, Came
                                 static_cast<std::size_t>(image.width * image.channels)) {
     return fail("acquire: " + std::string(source) + ": not a " + std::to_string(image.width) + "x" +
                 std::to_string(image.height) + " BGR or RGBA image (" + std::to_string(image.channels) +
-                " channels, stride " + std::to_string(image.stride) + ", " + std::to_string(image.pixels.size()) +
-                " bytes)");
+                " channels, stride " + std::to_string(image.stride) + ", " +
+                std::to_string(image.pixels.size()) + " bytes)");
   }
   Scratch& s = *s_;
   try {
@@ -186,7 +190,8 @@ Status BlobTracker::detect(const ImageView& image, std::string_view source, Came
         const double area = cv::contourArea(s.contours[i]);
         if (area >= s.options.min_area) s.order.emplace_back(static_cast<float>(area), static_cast<int>(i));
       }
-      std::sort(s.order.begin(), s.order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::sort(s.order.begin(), s.order.end(),
+                [](const auto& a, const auto& b) { return a.first > b.first; });
       CameraBlobs::ClassBlobs& cls = out.classes[static_cast<std::size_t>(c)];
       const auto keep = std::min<std::size_t>(s.order.size(), CameraBlobs::kMaxBlobsPerClass);
       if (c == static_cast<int>(BlobClass::skin)) s.skin_contours.resize(keep);
@@ -199,7 +204,8 @@ Status BlobTracker::detect(const ImageView& image, std::string_view source, Came
         b.area = static_cast<float>(m.m00);
         const cv::Rect r = cv::boundingRect(contour);
         b.box = PixelRect{r.x, r.y, r.width, r.height};
-        if (c == static_cast<int>(BlobClass::skin)) s.skin_contours[static_cast<std::size_t>(cls.count)] = contour;
+        if (c == static_cast<int>(BlobClass::skin))
+          s.skin_contours[static_cast<std::size_t>(cls.count)] = contour;
         ++cls.count;
       }
       // The thickest point of the largest shirt / trousers blob.
@@ -228,13 +234,14 @@ Status BlobTracker::detect(const ImageView& image, std::string_view source, Came
       const cv::Rect roi(pr.x, pr.y, pr.width, pr.height);
       s.filled.create(roi.size(), CV_8UC1);
       s.filled.setTo(0);
-      cv::drawContours(s.filled, s.skin_contours, k, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
-                       cv::Point(-roi.x, -roi.y));
+      cv::drawContours(s.filled, s.skin_contours, k, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(),
+                       0, cv::Point(-roi.x, -roi.y));
       cv::bitwise_not(skin_mask(roi), s.tmp);
       cv::bitwise_and(s.filled, s.tmp, s.filled);
       // Only the whites of the eyes: shadows under the chin and nose are holes
       // in the skin too, and would pull the face toward a camera below it.
-      cv::inRange(s.hsv(roi), cv::Scalar(0, 0, kEyeWhiteMinValue), cv::Scalar(179, kEyeWhiteMaxSaturation, 255), s.tmp);
+      cv::inRange(s.hsv(roi), cv::Scalar(0, 0, kEyeWhiteMinValue),
+                  cv::Scalar(179, kEyeWhiteMaxSaturation, 255), s.tmp);
       cv::bitwise_and(s.filled, s.tmp, s.filled);
       const cv::Moments m = cv::moments(s.filled, true);
       if (m.m00 > 0.0) {

@@ -11,12 +11,11 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <glm/vec2.hpp>
 
 #include "rhp/acquire/image_view.h"
 #include "rhp/core/expected.h"

@@ -60,7 +60,8 @@ Expected<VideoFrames> VideoFrames::open(const std::vector<std::string>& sources,
       const bool opened = device ? cap.open(index, cv::CAP_V4L2) : cap.open(src, cv::CAP_ANY);
       if (!opened || !cap.isOpened()) {
         return fail("acquire: cannot open " + std::string(device ? "camera " : "video file ") + src +
-                    (device ? " (is it plugged in, and may this user read /dev/video*?)" : " (missing or not a video)"));
+                    (device ? " (is it plugged in, and may this user read /dev/video*?)"
+                            : " (missing or not a video)"));
       }
       if (device && width > 0 && height > 0) {
         cap.set(cv::CAP_PROP_FRAME_WIDTH, width);
@@ -102,7 +103,8 @@ Expected<bool> VideoFrames::read(std::vector<ImageView>& views) {
       if (!s.captures[i].retrieve(s.frames[i]) || s.frames[i].empty()) {
         return fail("acquire: cannot decode a frame of " + s.sources[i]);
       }
-      if (s.frames[i].type() != CV_8UC3) return fail("acquire: " + s.sources[i] + " does not give BGR frames");
+      if (s.frames[i].type() != CV_8UC3)
+        return fail("acquire: " + s.sources[i] + " does not give BGR frames");
       views.push_back(view_of(s.frames[i]));
     }
   } catch (const cv::Exception& e) {
@@ -133,7 +135,8 @@ Expected<VideoRecorder> VideoRecorder::open(const std::string& path, int width, 
   s->width = width;
   s->height = height;
   try {
-    if (!s->writer.open(path, cv::CAP_ANY, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(width, height))) {
+    if (!s->writer.open(path, cv::CAP_ANY, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                        cv::Size(width, height))) {
       return fail("acquire: cannot write the video " + path + " (Motion-JPEG AVI)");
     }
   } catch (const cv::Exception& e) {
@@ -147,14 +150,16 @@ Status VideoRecorder::write(const ImageView& bgr) {
     return fail("acquire: " + s_->path + ": a frame of the wrong size or format");
   }
   try {
-    s_->writer.write(cv::Mat(bgr.height, bgr.width, CV_8UC3, const_cast<std::uint8_t*>(bgr.pixels.data()), bgr.stride));
+    s_->writer.write(
+        cv::Mat(bgr.height, bgr.width, CV_8UC3, const_cast<std::uint8_t*>(bgr.pixels.data()), bgr.stride));
   } catch (const cv::Exception& e) {
     return fail("acquire: " + s_->path + ": " + e.what());
   }
   return {};
 }
 
-LiveCameraRig::LiveCameraRig(VideoFrames frames, CameraRig rig, std::function<std::int64_t()> clock_us, bool realtime)
+LiveCameraRig::LiveCameraRig(VideoFrames frames, CameraRig rig, std::function<std::int64_t()> clock_us,
+                             bool realtime)
     : frames_(std::move(frames)), rig_(std::move(rig)), clock_us_(std::move(clock_us)), realtime_(realtime) {
   name_ = "camera rig (";
   for (std::size_t i = 0; i < frames_.sources().size(); ++i) name_ += (i ? ", " : "") + frames_.sources()[i];
@@ -162,12 +167,14 @@ LiveCameraRig::LiveCameraRig(VideoFrames frames, CameraRig rig, std::function<st
 }
 
 Expected<std::unique_ptr<LiveCameraRig>> LiveCameraRig::start(VideoFrames frames, CameraRig rig,
-                                                              std::function<std::int64_t()> clock_us, bool realtime) {
+                                                              std::function<std::int64_t()> clock_us,
+                                                              bool realtime) {
   if (frames.sources().size() != rig.cameras().size()) {
     return fail("acquire: " + std::to_string(frames.sources().size()) + " camera sources for a rig of " +
                 std::to_string(rig.cameras().size()) + " calibrated cameras");
   }
-  std::unique_ptr<LiveCameraRig> live(new LiveCameraRig(std::move(frames), std::move(rig), std::move(clock_us), realtime));
+  std::unique_ptr<LiveCameraRig> live(
+      new LiveCameraRig(std::move(frames), std::move(rig), std::move(clock_us), realtime));
   live->thread_ = std::thread([p = live.get()] { p->run(); });
   return live;
 }

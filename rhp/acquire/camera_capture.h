@@ -76,7 +76,8 @@ class LiveCameraRig final : public BodySource {
   // `clock_us` stamps the frames (the game's clock); `realtime`: pace file
   // playback at the files' frame rate (live cameras pace themselves).
   static Expected<std::unique_ptr<LiveCameraRig>> start(VideoFrames frames, CameraRig rig,
-                                                        std::function<std::int64_t()> clock_us, bool realtime);
+                                                        std::function<std::int64_t()> clock_us,
+                                                        bool realtime);
   ~LiveCameraRig() override;
 
   Status poll(std::vector<body::BodyFrame>& out) override;

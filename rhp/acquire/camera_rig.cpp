@@ -31,7 +31,7 @@ constexpr double kFaceForward = 0.075, kFaceDown = 0.02, kEyeApart = 0.03;
 constexpr double kEyeVisibleCos = 0.6;  // the whites barely stand out: seen up to about 53° off axis
 constexpr double kHeadBlobBelowCentre = 0.025;
 constexpr double kTorsoCoreAboveChest = 0.05;
-constexpr double kHeadCentreOfHeight = 1.63 / 1.7;         // head centre height / body height
+constexpr double kHeadCentreOfHeight = 1.63 / 1.7;  // head centre height / body height
 
 constexpr std::int64_t kLostAfterUs = 500'000;
 
@@ -58,13 +58,20 @@ double dist2(glm::dvec2 a, glm::dvec2 b) {
 glm::dvec3 rest_point(RigPoint p, const BodyDimensions& body) {
   const double s = body.scale();
   switch (p) {
-    case RigPoint::head: return {0.0, 1.63 * s, 0.005 * s};
-    case RigPoint::left_hand: return {(0.68 + kHandCentre) * s, 1.39 * s, 0.0};
-    case RigPoint::right_hand: return {-(0.68 + kHandCentre) * s, 1.39 * s, 0.0};
-    case RigPoint::torso: return {0.0, 1.22 * s, 0.0};
-    case RigPoint::hips: return {0.0, 0.95 * s, 0.0};
-    case RigPoint::left_foot: return {0.09 * s, 0.045 * s, 0.025 * s};
-    case RigPoint::right_foot: return {-0.09 * s, 0.045 * s, 0.025 * s};
+    case RigPoint::head:
+      return {0.0, 1.63 * s, 0.005 * s};
+    case RigPoint::left_hand:
+      return {(0.68 + kHandCentre) * s, 1.39 * s, 0.0};
+    case RigPoint::right_hand:
+      return {-(0.68 + kHandCentre) * s, 1.39 * s, 0.0};
+    case RigPoint::torso:
+      return {0.0, 1.22 * s, 0.0};
+    case RigPoint::hips:
+      return {0.0, 0.95 * s, 0.0};
+    case RigPoint::left_foot:
+      return {0.09 * s, 0.045 * s, 0.025 * s};
+    case RigPoint::right_foot:
+      return {-0.09 * s, 0.045 * s, 0.025 * s};
   }
   return {};
 }
@@ -140,7 +147,8 @@ struct CameraRig::State {
           break;
         }
         used |= 1u << b;
-        const double d = std::sqrt(dist2(*expect[i], glm::dvec2(cls.blobs[static_cast<std::size_t>(b)].centroid)));
+        const double d =
+            std::sqrt(dist2(*expect[i], glm::dvec2(cls.blobs[static_cast<std::size_t>(b)].centroid)));
         if (d > g) ok = false;
         cost += d;
       }
@@ -157,8 +165,8 @@ CameraRig::CameraRig(CameraRig&&) noexcept = default;
 CameraRig& CameraRig::operator=(CameraRig&&) noexcept = default;
 CameraRig::~CameraRig() = default;
 
-Expected<CameraRig> CameraRig::create(std::vector<CameraModel> cameras, ColourModel colours, BodyDimensions body,
-                                      RigOptions options) {
+Expected<CameraRig> CameraRig::create(std::vector<CameraModel> cameras, ColourModel colours,
+                                      BodyDimensions body, RigOptions options) {
   if (cameras.empty() || cameras.size() > static_cast<std::size_t>(kMaxRigCameras)) {
     return fail("acquire: a camera rig needs 1 to " + std::to_string(kMaxRigCameras) + " cameras, not " +
                 std::to_string(cameras.size()));
@@ -224,16 +232,18 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
   }
   for (int i = 0; i < n; ++i) {
     const CameraModel& c = s.cameras[static_cast<std::size_t>(i)];
-    if (images[static_cast<std::size_t>(i)].width != c.width || images[static_cast<std::size_t>(i)].height != c.height) {
-      return fail("acquire: " + camera_label(c, i) + ": a " + std::to_string(images[static_cast<std::size_t>(i)].width) +
-                  "x" + std::to_string(images[static_cast<std::size_t>(i)].height) + " frame from a " +
+    if (images[static_cast<std::size_t>(i)].width != c.width ||
+        images[static_cast<std::size_t>(i)].height != c.height) {
+      return fail("acquire: " + camera_label(c, i) + ": a " +
+                  std::to_string(images[static_cast<std::size_t>(i)].width) + "x" +
+                  std::to_string(images[static_cast<std::size_t>(i)].height) + " frame from a " +
                   std::to_string(c.width) + "x" + std::to_string(c.height) + " camera");
     }
   }
   for (int i = 0; i < n; ++i) {
-    if (Status st = s.trackers[static_cast<std::size_t>(i)].detect(images[static_cast<std::size_t>(i)],
-                                                                  camera_label(s.cameras[static_cast<std::size_t>(i)], i),
-                                                                  s.blobs[static_cast<std::size_t>(i)]);
+    if (Status st = s.trackers[static_cast<std::size_t>(i)].detect(
+            images[static_cast<std::size_t>(i)], camera_label(s.cameras[static_cast<std::size_t>(i)], i),
+            s.blobs[static_cast<std::size_t>(i)]);
         !st.ok())
       return st;
   }
@@ -293,7 +303,8 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       const auto& px = s.seen[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
       if (!px) continue;
       s.observations.push_back(ViewObservation{s.projections[static_cast<std::size_t>(i)],
-                                               undistort_pixel(s.cameras[static_cast<std::size_t>(i)], *px), 1.0});
+                                               undistort_pixel(s.cameras[static_cast<std::size_t>(i)], *px),
+                                               1.0});
       single = i;
     }
     views[static_cast<std::size_t>(p)] = static_cast<int>(s.observations.size());
@@ -307,8 +318,10 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
     if (!measured && single >= 0) {
       // One view: the point lies on this ray; its depth comes from the body.
       const CameraModel& cam = s.cameras[static_cast<std::size_t>(single)];
-      const glm::dvec2 ideal = undistort_pixel(cam, *s.seen[static_cast<std::size_t>(single)][static_cast<std::size_t>(p)]);
-      const glm::dvec3 ray_cam = glm::normalize(glm::dvec3((ideal.x - cam.cx) / cam.fx, (ideal.y - cam.cy) / cam.fy, 1.0));
+      const glm::dvec2 ideal =
+          undistort_pixel(cam, *s.seen[static_cast<std::size_t>(single)][static_cast<std::size_t>(p)]);
+      const glm::dvec3 ray_cam =
+          glm::normalize(glm::dvec3((ideal.x - cam.cx) / cam.fx, (ideal.y - cam.cy) / cam.fy, 1.0));
       const glm::dmat3 rt = glm::transpose(cam.rotation);
       const glm::dvec3 origin = s.centres[static_cast<std::size_t>(single)];
       const glm::dvec3 dir = rt * ray_cam;
@@ -362,7 +375,9 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
                                             glm::dvec3(-kEyeApart * sc, -kFaceDown * sc, kFaceForward * sc)};
     auto cost = [&](double yaw) {
       const double cy = std::cos(yaw), sy = std::sin(yaw);
-      const auto turn = [&](glm::dvec3 v) { return glm::dvec3(v.x * cy + v.z * sy, v.y, -v.x * sy + v.z * cy); };
+      const auto turn = [&](glm::dvec3 v) {
+        return glm::dvec3(v.x * cy + v.z * sy, v.y, -v.x * sy + v.z * cy);
+      };
       double c = 0.0;
       for (int i = 0; i < n; ++i) {
         const auto ci = static_cast<std::size_t>(i);
@@ -383,7 +398,8 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
         }
         const auto px = project(s.cameras[ci], sum / static_cast<double>(visible));
         c += px ? dist2(*px, *s.face_px[ci]) : 1e6;
-      }      return c;
+      }
+      return c;
     };
     constexpr double kDeg = std::numbers::pi / 180.0;
     double best_yaw = 0.0, best = std::numeric_limits<double>::infinity();
@@ -423,7 +439,8 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
   const auto pos = [&](RigPoint p) { return s.tracks[static_cast<int>(p)].position; };
   const auto ok = [&](RigPoint p) { return s.tracks[static_cast<int>(p)].tracked; };
   glm::dvec3 up(0.0, 1.0, 0.0);
-  if (ok(RigPoint::head) && ok(RigPoint::torso) && glm::length(pos(RigPoint::head) - pos(RigPoint::torso)) > 0.05)
+  if (ok(RigPoint::head) && ok(RigPoint::torso) &&
+      glm::length(pos(RigPoint::head) - pos(RigPoint::torso)) > 0.05)
     up = glm::normalize(pos(RigPoint::head) - pos(RigPoint::torso));
   glm::dvec3 forward = s.facing.tracked ? s.facing.position : glm::dvec3(0.0, 0.0, 1.0);
   forward = forward - up * glm::dot(forward, up);
@@ -435,7 +452,8 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
   auto put = [&](Joint j, RigPoint p) {
     if (!ok(p)) return;
     out[j].position = glm::vec3(pos(p));
-    out[j].confidence = static_cast<float>(views[static_cast<int>(p)] > 0 ? confidence[static_cast<int>(p)] : 0.25);
+    out[j].confidence =
+        static_cast<float>(views[static_cast<int>(p)] > 0 ? confidence[static_cast<int>(p)] : 0.25);
     s.stats.views[static_cast<int>(j)] = views[static_cast<int>(p)];
   };
   put(Joint::head, RigPoint::head);
@@ -449,7 +467,8 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
     const RigPoint hand = side == 0 ? RigPoint::left_hand : RigPoint::right_hand;
     const RigPoint foot = side == 0 ? RigPoint::left_foot : RigPoint::right_foot;
     if (ok(RigPoint::torso) && ok(hand)) {
-      const glm::dvec3 shoulder = pos(RigPoint::torso) + up * (kShoulderUp * sc) + left * (sx * kShoulderOut * sc);
+      const glm::dvec3 shoulder =
+          pos(RigPoint::torso) + up * (kShoulderUp * sc) + left * (sx * kShoulderOut * sc);
       const glm::dvec3 reach = pos(hand) - shoulder;
       const glm::dvec3 wrist = glm::length(reach) > kHandCentre * sc
                                    ? pos(hand) - glm::normalize(reach) * (kHandCentre * sc)
@@ -457,8 +476,12 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       // Elbows hang down and a little out and back.
       const glm::dvec3 hint = -up + left * (0.5 * sx) - forward * 0.3;
       const Joint elbow = side == 0 ? Joint::left_elbow : Joint::right_elbow;
-      out[elbow].position = glm::vec3(solve_middle_joint(shoulder, wrist, kUpperArm * sc, kForearm * sc, hint));
-      out[elbow].confidence = 0.5f * std::min(out[Joint::torso].confidence, out[side == 0 ? Joint::left_hand : Joint::right_hand].confidence) * 2.0f;
+      out[elbow].position =
+          glm::vec3(solve_middle_joint(shoulder, wrist, kUpperArm * sc, kForearm * sc, hint));
+      out[elbow].confidence = 0.5f *
+                              std::min(out[Joint::torso].confidence,
+                                       out[side == 0 ? Joint::left_hand : Joint::right_hand].confidence) *
+                              2.0f;
     }
     if (ok(RigPoint::hips) && ok(foot)) {
       const glm::dvec3 hip = pos(RigPoint::hips) - up * (kHipDown * sc) + left * (sx * kHipOut * sc);
@@ -478,7 +501,8 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
   return {};
 }
 
-Status CameraRig::learn_from_calibration_pose(std::span<const ImageView> images, glm::dvec3 feet_at, bool keep_skin) {
+Status CameraRig::learn_from_calibration_pose(std::span<const ImageView> images, glm::dvec3 feet_at,
+                                              bool keep_skin) {
   State& s = *s_;
   const int n = static_cast<int>(s.cameras.size());
   if (static_cast<int>(images.size()) != n) {
@@ -495,7 +519,8 @@ Status CameraRig::learn_from_calibration_pose(std::span<const ImageView> images,
   }
   reset();
   if (frame[Joint::head].confidence < 1.0f) {
-    return fail("acquire: the calibration pose: fewer than two cameras see the head, so the height is unknown");
+    return fail(
+        "acquire: the calibration pose: fewer than two cameras see the head, so the height is unknown");
   }
   const double height = (frame[Joint::head].position.y - feet_at.y) / kHeadCentreOfHeight;
   if (!(height > 0.5 && height < 2.5)) {

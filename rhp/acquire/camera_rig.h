@@ -65,8 +65,9 @@ class CameraRig {
  public:
   // 1..kMaxRigCameras cameras, each with a positive image size; a rig of
   // cameras with differing names is fine, duplicate names are refused.
-  static Expected<CameraRig> create(std::vector<CameraModel> cameras, ColourModel colours = ColourModel::defaults(),
-                                    BodyDimensions body = {}, RigOptions options = {});
+  static Expected<CameraRig> create(std::vector<CameraModel> cameras,
+                                    ColourModel colours = ColourModel::defaults(), BodyDimensions body = {},
+                                    RigOptions options = {});
   CameraRig(CameraRig&&) noexcept;
   CameraRig& operator=(CameraRig&&) noexcept;
   ~CameraRig();
@@ -81,7 +82,8 @@ class CameraRig {
   // facing +Z. Learns the shirt, trousers and shoes colours (skin too, unless
   // `keep_skin`) from where the default body projects in every camera, and the
   // person's height from the triangulated head. The message names what could not be learned.
-  Status learn_from_calibration_pose(std::span<const ImageView> images, glm::dvec3 feet_at, bool keep_skin = false);
+  Status learn_from_calibration_pose(std::span<const ImageView> images, glm::dvec3 feet_at,
+                                     bool keep_skin = false);
 
   // Forgets the tracked person (the next frame searches from the rest pose).
   void reset();

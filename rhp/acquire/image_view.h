@@ -7,9 +7,11 @@
 namespace rhp::acquire {
 struct ImageView {
   int width = 0, height = 0;
-  int channels = 0;          // 1 gray, 3 BGR (OpenCV's order)
-  std::size_t stride = 0;    // bytes per row
+  int channels = 0;                        // 1 gray, 3 BGR (OpenCV's order)
+  std::size_t stride = 0;                  // bytes per row
   std::span<const std::uint8_t> pixels{};  // height * stride bytes
 };
-struct PixelRect { int x = 0, y = 0, width = 0, height = 0; };
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+};
 }  // namespace rhp::acquire

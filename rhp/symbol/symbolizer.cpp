@@ -10,7 +10,8 @@ Symbolizer::Symbolizer(RecognizerOptions options) : recognizer_(options) { scrat
 
 void Symbolizer::filter(const Recognized& r, std::vector<Recognized>& out) {
   if (r.symbol.edge == Edge::start) {
-    const std::optional<Symbol> sent = situation_ ? apply(*situation_, r.symbol) : std::optional<Symbol>(r.symbol);
+    const std::optional<Symbol> sent =
+        situation_ ? apply(*situation_, r.symbol) : std::optional<Symbol>(r.symbol);
     if (!sent) {
       ++withheld_;
       return;
@@ -48,8 +49,8 @@ void Symbolizer::set_situation(const Situation* situation, std::int64_t t_us, st
   if (situation == situation_) return;
   situation_ = situation;
   for (std::size_t i = held_.size(); i-- > 0;) {
-    const std::optional<Symbol> now = situation_ ? apply(*situation_, held_[i].recognised)
-                                                 : std::optional<Symbol>(held_[i].recognised);
+    const std::optional<Symbol> now =
+        situation_ ? apply(*situation_, held_[i].recognised) : std::optional<Symbol>(held_[i].recognised);
     if (now && *now == held_[i].sent) continue;
     out.push_back(Recognized{held_[i].sent.released(), t_us, 1.0f});
     held_.erase(i);
@@ -66,7 +67,8 @@ void Symbolizer::release_all(std::int64_t t_us, std::vector<Recognized>& out) {
   scratch_.clear();
   recognizer_.release_all(t_us, scratch_);
   for (const Recognized& r : scratch_) filter(r, out);
-  for (std::size_t i = held_.size(); i-- > 0;) out.push_back(Recognized{held_[i].sent.released(), t_us, 1.0f});
+  for (std::size_t i = held_.size(); i-- > 0;)
+    out.push_back(Recognized{held_[i].sent.released(), t_us, 1.0f});
   held_.clear();
 }
 

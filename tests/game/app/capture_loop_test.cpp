@@ -71,7 +71,8 @@ class CaptureLoopTest : public ::testing::Test {
     rendered_ = nullptr;
   }
 
-  static std::vector<acquire::ImageView> views(const std::vector<std::vector<std::uint8_t>>& images, int cameras) {
+  static std::vector<acquire::ImageView> views(const std::vector<std::vector<std::uint8_t>>& images,
+                                               int cameras) {
     std::vector<acquire::ImageView> v;
     for (int c = 0; c < cameras; ++c)
       v.push_back(acquire::ImageView{640, 480, 3, 640 * 3, images[static_cast<std::size_t>(c)]});
@@ -85,7 +86,8 @@ class CaptureLoopTest : public ::testing::Test {
     EXPECT_TRUE(rig.ok()) << rig.error().message;
     std::vector<body::BodyFrame> out(rendered_->truth.size());
     for (std::size_t k = 0; k < out.size(); ++k) {
-      const Status st = rig.value().process(views(rendered_->images[k], cameras), rendered_->truth[k].timestamp_us, out[k]);
+      const Status st =
+          rig.value().process(views(rendered_->images[k], cameras), rendered_->truth[k].timestamp_us, out[k]);
       EXPECT_TRUE(st.ok()) << st.error().message;
     }
     return out;
@@ -123,14 +125,16 @@ TEST_F(CaptureLoopTest, TrackedJointsFollowTheFigure) {
       for (std::size_t k = 0; k < frames.size(); ++k) {
         const auto& got = frames[k].joints[static_cast<std::size_t>(j)];
         if (got.confidence <= 0.0f) continue;
-        const glm::dvec3 d = glm::dvec3(got.position - rendered_->truth[k].joints[static_cast<std::size_t>(j)].position);
+        const glm::dvec3 d =
+            glm::dvec3(got.position - rendered_->truth[k].joints[static_cast<std::size_t>(j)].position);
         bias += d;
         e += glm::length(d);
         ++m;
       }
       if (m > 0)
-        std::cout << "  " << body::joint_name(static_cast<Joint>(j)) << ": mean " << e / m * 1e3 << " mm, bias ("
-                  << bias.x / m * 1e3 << ", " << bias.y / m * 1e3 << ", " << bias.z / m * 1e3 << ") mm\n";
+        std::cout << "  " << body::joint_name(static_cast<Joint>(j)) << ": mean " << e / m * 1e3
+                  << " mm, bias (" << bias.x / m * 1e3 << ", " << bias.y / m * 1e3 << ", " << bias.z / m * 1e3
+                  << ") mm\n";
     }
     {
       std::vector<double> facing_err;
@@ -142,21 +146,25 @@ TEST_F(CaptureLoopTest, TrackedJointsFollowTheFigure) {
         const auto yaw = [](glm::vec3 f) { return glm::degrees(std::atan2(f.x, f.z)); };
         facing_err.push_back(std::abs(yaw(frames[k].facing) - yaw(rendered_->truth[k].facing)));
         if (k % 10 == 0 && std::getenv("RHP_CAPTURE_DEBUG_YAW"))
-          std::cout << "    t " << static_cast<double>(k) / 20.0 << " yaw truth " << yaw(rendered_->truth[k].facing) << " rig "
-                    << yaw(frames[k].facing) << "\n";
+          std::cout << "    t " << static_cast<double>(k) / 20.0 << " yaw truth "
+                    << yaw(rendered_->truth[k].facing) << " rig " << yaw(frames[k].facing) << "\n";
       }
       std::cout << "  facing: " << facing_frames << " of " << frames.size() << " frames, yaw error median "
                 << percentile(facing_err, 0.5) << " deg, p95 " << percentile(facing_err, 0.95) << " deg\n";
     }
     if (std::getenv("RHP_CAPTURE_DEBUG_HAND")) {
       for (std::size_t k = 0; k < frames.size(); ++k) {
-        const double e = glm::length(frames[k][Joint::right_hand].position - rendered_->truth[k][Joint::right_hand].position);
+        const double e = glm::length(frames[k][Joint::right_hand].position -
+                                     rendered_->truth[k][Joint::right_hand].position);
         if (e > 0.1)
           std::cout << "    right hand t " << static_cast<double>(k) / 20.0 << " error " << e << " conf "
-                    << frames[k][Joint::right_hand].confidence << " got " << frames[k][Joint::right_hand].position.x << ","
-                    << frames[k][Joint::right_hand].position.y << "," << frames[k][Joint::right_hand].position.z << " truth "
-                    << rendered_->truth[k][Joint::right_hand].position.x << "," << rendered_->truth[k][Joint::right_hand].position.y
-                    << "," << rendered_->truth[k][Joint::right_hand].position.z << "\n";
+                    << frames[k][Joint::right_hand].confidence << " got "
+                    << frames[k][Joint::right_hand].position.x << ","
+                    << frames[k][Joint::right_hand].position.y << ","
+                    << frames[k][Joint::right_hand].position.z << " truth "
+                    << rendered_->truth[k][Joint::right_hand].position.x << ","
+                    << rendered_->truth[k][Joint::right_hand].position.y << ","
+                    << rendered_->truth[k][Joint::right_hand].position.z << "\n";
       }
     }
     double sum = 0.0;
@@ -200,8 +208,9 @@ TEST_F(CaptureLoopTest, SymbolsFollowTheScriptAndNothingWhileIdle) {
   for (const auto& r : edges) {
     if (r.symbol.edge != symbol::Edge::start) continue;
     const double t = static_cast<double>(r.timestamp_us) * 1e-6;
-    const auto g = std::find_if(rendered_->script.begin(), rendered_->script.end(),
-                                [&](const ScriptedGesture& s) { return t >= s.start_s && t <= s.end_s + 1.0; });
+    const auto g =
+        std::find_if(rendered_->script.begin(), rendered_->script.end(),
+                     [&](const ScriptedGesture& s) { return t >= s.start_s && t <= s.end_s + 1.0; });
     ASSERT_NE(g, rendered_->script.end()) << symbol::to_string(r.symbol) << " at " << t << " s, while idle";
     EXPECT_EQ(r.symbol, expected_for(*g)) << "at " << t << " s during " << g->action;
   }
@@ -211,7 +220,8 @@ TEST_F(CaptureLoopTest, TheCalibrationPoseTeachesColoursAndHeight) {
   auto rig = acquire::CameraRig::create(rendered_->cameras, acquire::ColourModel::defaults(),
                                         acquire::BodyDimensions{1.5});
   ASSERT_TRUE(rig.ok());
-  const Status st = rig.value().learn_from_calibration_pose(views(rendered_->calibration_pose, 3), glm::dvec3(0.0));
+  const Status st =
+      rig.value().learn_from_calibration_pose(views(rendered_->calibration_pose, 3), glm::dvec3(0.0));
   ASSERT_TRUE(st.ok()) << st.error().message;
   EXPECT_NEAR(rig.value().body().height_m, 1.7, 0.05);
   // The learned shirt range holds the pack's blue (H ≈ 109) and not the skin.
@@ -229,7 +239,8 @@ TEST_F(CaptureLoopTest, AFrameOfTheWrongSizeIsRefusedByCamera) {
   body::BodyFrame out;
   const Status st = rig.value().process(v, 0, out);
   ASSERT_FALSE(st.ok());
-  EXPECT_THAT(st.error().message, ::testing::HasSubstr("camera 1 (virtual1): a 320x240 frame from a 640x480 camera"));
+  EXPECT_THAT(st.error().message,
+              ::testing::HasSubstr("camera 1 (virtual1): a 320x240 frame from a 640x480 camera"));
 }
 
 }  // namespace
@@ -248,8 +259,9 @@ TEST_F(CaptureLoopTest, DebugImages) {
   ASSERT_TRUE(rig.ok());
   body::BodyFrame out;
   for (int k = 0; k <= want; ++k)
-    ASSERT_TRUE(rig.value().process(views(rendered_->images[static_cast<std::size_t>(k)], 3),
-                                    rendered_->truth[static_cast<std::size_t>(k)].timestamp_us, out)
+    ASSERT_TRUE(rig.value()
+                    .process(views(rendered_->images[static_cast<std::size_t>(k)], 3),
+                             rendered_->truth[static_cast<std::size_t>(k)].timestamp_us, out)
                     .ok());
   for (int c = 0; c < 3; ++c) {
     game::render::Image img;
@@ -276,28 +288,35 @@ TEST_F(CaptureLoopTest, DebugImages) {
     };
     const acquire::CameraBlobs& blobs = rig.value().last_blobs(c);
     for (int i = 0; i < blobs.classes[0].count; ++i)
-      std::cout << "cam " << c << " skin blob " << i << " at " << blobs.classes[0].blobs[static_cast<std::size_t>(i)].centroid.x << ","
+      std::cout << "cam " << c << " skin blob " << i << " at "
+                << blobs.classes[0].blobs[static_cast<std::size_t>(i)].centroid.x << ","
                 << blobs.classes[0].blobs[static_cast<std::size_t>(i)].centroid.y << " features "
-                << blobs.face_features[static_cast<std::size_t>(i)].x << "," << blobs.face_features[static_cast<std::size_t>(i)].y
-                << " area " << blobs.face_feature_area[static_cast<std::size_t>(i)] << "\n";
+                << blobs.face_features[static_cast<std::size_t>(i)].x << ","
+                << blobs.face_features[static_cast<std::size_t>(i)].y << " area "
+                << blobs.face_feature_area[static_cast<std::size_t>(i)] << "\n";
     {
       const auto& t = rendered_->truth[static_cast<std::size_t>(want)];
       const glm::dvec3 head(t[Joint::head].position);
       const double yaw = std::atan2(t.facing.x, t.facing.z);
       for (double side : {1.0, -1.0}) {
         const glm::dvec3 e(side * 0.03, -0.02, 0.075);
-        const glm::dvec3 at = head + glm::dvec3(e.x * std::cos(yaw) + e.z * std::sin(yaw), e.y, -e.x * std::sin(yaw) + e.z * std::cos(yaw));
+        const glm::dvec3 at = head + glm::dvec3(e.x * std::cos(yaw) + e.z * std::sin(yaw), e.y,
+                                                -e.x * std::sin(yaw) + e.z * std::cos(yaw));
         if (auto p = acquire::project(rendered_->cameras[static_cast<std::size_t>(c)], at))
           std::cout << "cam " << c << " eye " << side << " expected at " << p->x << "," << p->y << "\n";
       }
     }
     for (int cls = 0; cls < acquire::kBlobClassCount; ++cls)
       for (int i = 0; i < blobs.classes[static_cast<std::size_t>(cls)].count; ++i)
-        dot(glm::dvec2(blobs.classes[static_cast<std::size_t>(cls)].blobs[static_cast<std::size_t>(i)].centroid), 255, 0, 0);
+        dot(glm::dvec2(
+                blobs.classes[static_cast<std::size_t>(cls)].blobs[static_cast<std::size_t>(i)].centroid),
+            255, 0, 0);
     if (blobs.has_torso_core) dot(glm::dvec2(blobs.torso_core), 255, 0, 255);
     for (int j = 0; j < body::kJointCount; ++j) {
       if (auto p = acquire::project(rendered_->cameras[static_cast<std::size_t>(c)],
-                                    glm::dvec3(rendered_->truth[static_cast<std::size_t>(want)].joints[static_cast<std::size_t>(j)].position)))
+                                    glm::dvec3(rendered_->truth[static_cast<std::size_t>(want)]
+                                                   .joints[static_cast<std::size_t>(j)]
+                                                   .position)))
         dot(*p, 0, 255, 0);
       if (out.joints[static_cast<std::size_t>(j)].confidence > 0.0f)
         if (auto p = acquire::project(rendered_->cameras[static_cast<std::size_t>(c)],
