@@ -276,26 +276,14 @@ int run_bandwidth_bench(const BandwidthBenchOptions& o) {
     source_hz = 1.0 / clip.value().frame_time_s();
     source = o.bvh;
   } else {
-    auto models = load_site_models();
-    if (!models.ok()) {
-      std::fprintf(stderr, "rhp bench bandwidth: %s\n", models.error().message.c_str());
+    auto session = scripted_session();
+    if (!session.ok()) {
+      std::fprintf(stderr, "rhp bench bandwidth: %s\n", session.error().message.c_str());
       return 1;
     }
-    auto library = load_pack_library(models.value());
-    if (!library.ok()) {
-      std::fprintf(stderr, "rhp bench bandwidth: %s\n", library.error().message.c_str());
-      return 1;
-    }
-    CaptureLoopSpec spec;
-    spec.script = default_capture_script();
-    auto performer = ScriptedPerformer::create(spec, models.value(), library.value());
-    if (!performer.ok()) {
-      std::fprintf(stderr, "rhp bench bandwidth: %s\n", performer.error().message.c_str());
-      return 1;
-    }
-    frames.resize(static_cast<std::size_t>(performer.value()->frame_count()));
-    for (int k = 0; k < performer.value()->frame_count(); ++k)
-      performer.value()->pose(k, frames[static_cast<std::size_t>(k)]);
+    ScriptedPerformer& performer = *session.value().performer;
+    frames.resize(static_cast<std::size_t>(performer.frame_count()));
+    for (int k = 0; k < performer.frame_count(); ++k) performer.pose(k, frames[static_cast<std::size_t>(k)]);
   }
   if (frames.size() < 2) {
     std::fprintf(stderr, "rhp bench bandwidth: the session has fewer than two frames\n");
@@ -382,35 +370,24 @@ int run_capture_sim(const CaptureSimOptions& o) {
   }
   // The performance as BVH (no GL needed), then, unless --bvh-only, as video.
   {
-    auto models = load_site_models();
-    if (!models.ok()) {
-      std::fprintf(stderr, "rhp capture-sim: %s\n", models.error().message.c_str());
+    auto session = scripted_session(o.fps);
+    if (!session.ok()) {
+      std::fprintf(stderr, "rhp capture-sim: %s\n", session.error().message.c_str());
       return 1;
     }
-    auto library = load_pack_library(models.value());
-    if (!library.ok()) {
-      std::fprintf(stderr, "rhp capture-sim: %s\n", library.error().message.c_str());
-      return 1;
-    }
-    CaptureLoopSpec spec;
-    spec.script = default_capture_script();
-    spec.fps = o.fps;
-    auto performer = ScriptedPerformer::create(spec, models.value(), library.value());
-    if (!performer.ok()) {
-      std::fprintf(stderr, "rhp capture-sim: %s\n", performer.error().message.c_str());
-      return 1;
-    }
-    if (Status st = performer.value()->write_bvh(o.out_dir + "/performance.bvh"); !st.ok()) {
+    ScriptedPerformer& performer = *session.value().performer;
+    const std::vector<ScriptedGesture> script = default_capture_script();
+    if (Status st = performer.write_bvh(o.out_dir + "/performance.bvh"); !st.ok()) {
       std::fprintf(stderr, "rhp capture-sim: %s\n", st.error().message.c_str());
       return 1;
     }
-    std::ofstream script(o.out_dir + "/script.jsonl");
-    for (const ScriptedGesture& g : spec.script) {
-      script << "{\"action\":\"" << g.action
-             << "\",\"target\":" << (g.target ? std::to_string(*g.target) : "null")
-             << ",\"start\":" << g.start_s << ",\"end\":" << g.end_s << "}\n";
+    std::ofstream out(o.out_dir + "/script.jsonl");
+    for (const ScriptedGesture& g : script) {
+      out << "{\"action\":\"" << g.action
+          << "\",\"target\":" << (g.target ? std::to_string(*g.target) : "null") << ",\"start\":" << g.start_s
+          << ",\"end\":" << g.end_s << "}\n";
     }
-    if (!script) {
+    if (!out) {
       std::fprintf(stderr, "rhp capture-sim: cannot write %s/script.jsonl\n", o.out_dir.c_str());
       return 1;
     }

@@ -214,6 +214,24 @@ Status ScriptedPerformer::write_bvh(const std::string& path) {
   return {};
 }
 
+Expected<ScriptedSession> scripted_session(double fps, int participants) {
+  auto models = load_site_models();
+  if (!models.ok()) return models.error();
+  auto library = load_pack_library(models.value());
+  if (!library.ok()) return library.error();
+  ScriptedSession session;
+  session.models = std::move(models).value();
+  session.library = std::make_unique<game::present::PackLibrary>(std::move(library).value());
+  CaptureLoopSpec spec;
+  spec.script = default_capture_script();
+  spec.fps = fps;
+  spec.participants = participants;
+  auto performer = ScriptedPerformer::create(spec, session.models, *session.library);
+  if (!performer.ok()) return performer.error();
+  session.performer = std::move(performer).value();
+  return session;
+}
+
 CaptureLoop::~CaptureLoop() = default;
 
 Expected<std::unique_ptr<CaptureLoop>> CaptureLoop::create(const CaptureLoopSpec& spec,

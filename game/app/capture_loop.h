@@ -119,6 +119,16 @@ class CaptureLoop {
   std::vector<acquire::CameraModel> cameras_;
 };
 
+// The default script's performer with the site's models and packs it needs,
+// kept together so the pack the performer poses outlives it. For the
+// headless commands (symbolize --scripted, bench bandwidth, capture-sim).
+struct ScriptedSession {
+  SiteModels models;
+  std::unique_ptr<game::present::PackLibrary> library;
+  std::unique_ptr<ScriptedPerformer> performer;
+};
+Expected<ScriptedSession> scripted_session(double fps = 30.0, int participants = 5);
+
 // Where the other participants of a room appear to a person at the origin: on
 // a row 2.5 m in front at chest height, participant 1 on the person's left
 // (+X). Index 0 is the person. Shared by the loop and `rhp symbolize`.

@@ -123,27 +123,15 @@ int run_symbolize(const SymbolizeOptions& o) {
   }
 
   if (o.scripted) {
-    auto models = load_site_models();
-    if (!models.ok()) {
-      std::fprintf(stderr, "rhp symbolize: %s\n", models.error().message.c_str());
+    auto session = scripted_session(30.0, o.participants);
+    if (!session.ok()) {
+      std::fprintf(stderr, "rhp symbolize: %s\n", session.error().message.c_str());
       return 1;
     }
-    auto library = load_pack_library(models.value());
-    if (!library.ok()) {
-      std::fprintf(stderr, "rhp symbolize: %s\n", library.error().message.c_str());
-      return 1;
-    }
-    CaptureLoopSpec spec;
-    spec.script = default_capture_script();
-    spec.participants = o.participants;
-    auto performer = ScriptedPerformer::create(spec, models.value(), library.value());
-    if (!performer.ok()) {
-      std::fprintf(stderr, "rhp symbolize: %s\n", performer.error().message.c_str());
-      return 1;
-    }
+    ScriptedPerformer& performer = *session.value().performer;
     body::BodyFrame f;
-    for (int k = 0; k < performer.value()->frame_count(); ++k) {
-      performer.value()->pose(k, f);
+    for (int k = 0; k < performer.frame_count(); ++k) {
+      performer.pose(k, f);
       feed(f, 0);
     }
     finish(0);

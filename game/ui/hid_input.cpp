@@ -4,19 +4,6 @@ namespace game::ui {
 
 namespace acq = rhp::acquire;
 
-static_assert(acq::pad::kButtonCount == pad::kButtonCount && acq::pad::kAxisCount == pad::kAxisCount);
-static_assert(acq::pad::kA == pad::kA && acq::pad::kB == pad::kB && acq::pad::kX == pad::kX &&
-              acq::pad::kY == pad::kY);
-static_assert(acq::pad::kLeftBumper == pad::kLeftBumper && acq::pad::kRightBumper == pad::kRightBumper &&
-              acq::pad::kBack == pad::kBack && acq::pad::kStart == pad::kStart &&
-              acq::pad::kGuide == pad::kGuide);
-static_assert(acq::pad::kLeftThumb == pad::kLeftThumb && acq::pad::kRightThumb == pad::kRightThumb);
-static_assert(acq::pad::kDpadUp == pad::kDpadUp && acq::pad::kDpadRight == pad::kDpadRight &&
-              acq::pad::kDpadDown == pad::kDpadDown && acq::pad::kDpadLeft == pad::kDpadLeft);
-static_assert(acq::pad::kLeftX == pad::kLeftX && acq::pad::kLeftY == pad::kLeftY &&
-              acq::pad::kRightX == pad::kRightX && acq::pad::kRightY == pad::kRightY &&
-              acq::pad::kLeftTrigger == pad::kLeftTrigger && acq::pad::kRightTrigger == pad::kRightTrigger);
-
 GamepadState to_gamepad_state(const acq::StandardPad& p) {
   GamepadState g;
   g.axes = p.axes;

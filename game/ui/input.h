@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "rhp/acquire/gamepad.h"
 #include "rhp/core/expected.h"
 #include "rhp/symbol/symbol.h"
 
@@ -33,16 +34,11 @@ struct KeyEvent {
   KeyAction action = KeyAction::press;
 };
 
-// GLFW's standard gamepad layout (GLFWgamepadstate): button and axis indices.
+// GLFW's standard gamepad layout (GLFWgamepadstate): button and axis indices,
+// defined once where the HID gamepads decode into it (rhp/acquire/gamepad.h).
 namespace pad {
+using namespace rhp::acquire::pad;  // kA kB kX kY (south, east, west, north), ..., kAxisCount
 inline constexpr int kNone = -1;
-inline constexpr int kA = 0, kB = 1, kX = 2, kY = 3;  // south, east, west, north
-inline constexpr int kLeftBumper = 4, kRightBumper = 5, kBack = 6, kStart = 7, kGuide = 8;
-inline constexpr int kLeftThumb = 9, kRightThumb = 10;
-inline constexpr int kDpadUp = 11, kDpadRight = 12, kDpadDown = 13, kDpadLeft = 14;
-inline constexpr int kButtonCount = 15;
-inline constexpr int kLeftX = 0, kLeftY = 1, kRightX = 2, kRightY = 3, kLeftTrigger = 4, kRightTrigger = 5;
-inline constexpr int kAxisCount = 6;
 }  // namespace pad
 
 // One poll of a gamepad. Axes in -1..1 (left stick Y is +1 down, as GLFW reports

@@ -18,9 +18,8 @@
 
 namespace rhp::acquire {
 
-// GLFW's standard gamepad layout (GLFWgamepadstate). These are the very
-// indices of game::ui::pad, which acquire may not include; game/ui/hid_input.cpp
-// static_asserts that they agree.
+// GLFW's standard gamepad layout (GLFWgamepadstate); game::ui::pad is this
+// namespace (the keyboard-and-gamepad mapper speaks the same layout).
 namespace pad {
 inline constexpr int kA = 0, kB = 1, kX = 2, kY = 3;
 inline constexpr int kLeftBumper = 4, kRightBumper = 5, kBack = 6, kStart = 7, kGuide = 8;

@@ -13,7 +13,6 @@
 #include <iostream>
 
 #include "game/render/context.h"
-#include "game/render/image.h"
 #include "rhp/acquire/camera_rig.h"
 #include "rhp/symbol/symbolizer.h"
 
@@ -246,85 +245,3 @@ TEST_F(CaptureLoopTest, AFrameOfTheWrongSizeIsRefusedByCamera) {
 }  // namespace
 }  // namespace rhp::app
 
-namespace rhp::app {
-namespace {
-// Debugging aid, off unless RHP_CAPTURE_DEBUG_FRAME is set: writes that frame
-// of every camera as a PNG with the blobs (red), the truth (green) and the
-// rig's joints (blue) projected on it.
-TEST_F(CaptureLoopTest, DebugImages) {
-  const char* env = std::getenv("RHP_CAPTURE_DEBUG_FRAME");
-  if (!env) GTEST_SKIP() << "RHP_CAPTURE_DEBUG_FRAME not set";
-  const int want = std::atoi(env);
-  auto rig = acquire::CameraRig::create(rendered_->cameras);
-  ASSERT_TRUE(rig.ok());
-  body::BodyFrame out;
-  for (int k = 0; k <= want; ++k)
-    ASSERT_TRUE(rig.value()
-                    .process(views(rendered_->images[static_cast<std::size_t>(k)], 3),
-                             rendered_->truth[static_cast<std::size_t>(k)].timestamp_us, out)
-                    .ok());
-  for (int c = 0; c < 3; ++c) {
-    game::render::Image img;
-    img.width = 640;
-    img.height = 480;
-    img.rgba.resize(640 * 480 * 4);
-    const auto& bgr = rendered_->images[static_cast<std::size_t>(want)][static_cast<std::size_t>(c)];
-    for (int i = 0; i < 640 * 480; ++i) {
-      img.rgba[static_cast<std::size_t>(i) * 4 + 0] = bgr[static_cast<std::size_t>(i) * 3 + 2];
-      img.rgba[static_cast<std::size_t>(i) * 4 + 1] = bgr[static_cast<std::size_t>(i) * 3 + 1];
-      img.rgba[static_cast<std::size_t>(i) * 4 + 2] = bgr[static_cast<std::size_t>(i) * 3 + 0];
-      img.rgba[static_cast<std::size_t>(i) * 4 + 3] = 255;
-    }
-    auto dot = [&](glm::dvec2 p, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-          const int x = static_cast<int>(p.x) + dx, y = static_cast<int>(p.y) + dy;
-          if (x < 0 || y < 0 || x >= 640 || y >= 480) continue;
-          auto* px = &img.rgba[static_cast<std::size_t>((y * 640 + x) * 4)];
-          px[0] = r;
-          px[1] = g;
-          px[2] = b;
-        }
-    };
-    const acquire::CameraBlobs& blobs = rig.value().last_blobs(c);
-    for (int i = 0; i < blobs.classes[0].count; ++i)
-      std::cout << "cam " << c << " skin blob " << i << " at "
-                << blobs.classes[0].blobs[static_cast<std::size_t>(i)].centroid.x << ","
-                << blobs.classes[0].blobs[static_cast<std::size_t>(i)].centroid.y << " features "
-                << blobs.face_features[static_cast<std::size_t>(i)].x << ","
-                << blobs.face_features[static_cast<std::size_t>(i)].y << " area "
-                << blobs.face_feature_area[static_cast<std::size_t>(i)] << "\n";
-    {
-      const auto& t = rendered_->truth[static_cast<std::size_t>(want)];
-      const glm::dvec3 head(t[Joint::head].position);
-      const double yaw = std::atan2(t.facing.x, t.facing.z);
-      for (double side : {1.0, -1.0}) {
-        const glm::dvec3 e(side * 0.03, -0.02, 0.075);
-        const glm::dvec3 at = head + glm::dvec3(e.x * std::cos(yaw) + e.z * std::sin(yaw), e.y,
-                                                -e.x * std::sin(yaw) + e.z * std::cos(yaw));
-        if (auto p = acquire::project(rendered_->cameras[static_cast<std::size_t>(c)], at))
-          std::cout << "cam " << c << " eye " << side << " expected at " << p->x << "," << p->y << "\n";
-      }
-    }
-    for (int cls = 0; cls < acquire::kBlobClassCount; ++cls)
-      for (int i = 0; i < blobs.classes[static_cast<std::size_t>(cls)].count; ++i)
-        dot(glm::dvec2(
-                blobs.classes[static_cast<std::size_t>(cls)].blobs[static_cast<std::size_t>(i)].centroid),
-            255, 0, 0);
-    if (blobs.has_torso_core) dot(glm::dvec2(blobs.torso_core), 255, 0, 255);
-    for (int j = 0; j < body::kJointCount; ++j) {
-      if (auto p = acquire::project(rendered_->cameras[static_cast<std::size_t>(c)],
-                                    glm::dvec3(rendered_->truth[static_cast<std::size_t>(want)]
-                                                   .joints[static_cast<std::size_t>(j)]
-                                                   .position)))
-        dot(*p, 0, 255, 0);
-      if (out.joints[static_cast<std::size_t>(j)].confidence > 0.0f)
-        if (auto p = acquire::project(rendered_->cameras[static_cast<std::size_t>(c)],
-                                      glm::dvec3(out.joints[static_cast<std::size_t>(j)].position)))
-          dot(*p, 0, 0, 255);
-    }
-    ASSERT_TRUE(game::render::write_png(img, "/tmp/capture-debug-cam" + std::to_string(c) + ".png").ok());
-  }
-}
-}  // namespace
-}  // namespace rhp::app
