@@ -5,6 +5,7 @@
 #include <numbers>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 namespace rhp::acquire {
 
@@ -158,7 +159,8 @@ BlobTracker::~BlobTracker() = default;
 const ColourModel& BlobTracker::colours() const { return s_->colours; }
 void BlobTracker::set_colours(const ColourModel& colours) { s_->colours = colours; }
 
-Status BlobTracker::detect(const ImageView& image, std::string_view source, CameraBlobs& out) {
+Status BlobTracker::detect(const ImageView& image, std::string_view source, CameraBlobs& out,
+                           std::optional<PixelRect> region) {
   out = CameraBlobs{};
   if ((image.channels != 3 && image.channels != 4) || image.width <= 0 || image.height <= 0 ||
       image.stride < static_cast<std::size_t>(image.width * image.channels) ||
@@ -170,21 +172,26 @@ Status BlobTracker::detect(const ImageView& image, std::string_view source, Came
                 std::to_string(image.pixels.size()) + " bytes)");
   }
   Scratch& s = *s_;
+  // Everything below works in the region's coordinates; the results are moved
+  // back to the image's at the end.
+  cv::Rect window(0, 0, image.width, image.height);
+  if (region) window &= cv::Rect(region->x, region->y, region->width, region->height);
+  if (window.width <= 0 || window.height <= 0) return {};
   try {
+    const cv::Mat src = wrap(image)(window);
     if (image.channels == 4) {
-      cv::cvtColor(wrap(image), s.bgr, cv::COLOR_RGBA2BGR);
+      cv::cvtColor(src, s.bgr, cv::COLOR_RGBA2BGR);
       cv::cvtColor(s.bgr, s.hsv, cv::COLOR_BGR2HSV);
     } else {
-      cv::cvtColor(wrap(image), s.hsv, cv::COLOR_BGR2HSV);
+      cv::cvtColor(src, s.hsv, cv::COLOR_BGR2HSV);
     }
     for (int c = 0; c < kBlobClassCount; ++c) {
       cv::Mat& mask = s.masks[static_cast<std::size_t>(c)];
       in_range(s.hsv, s.colours.ranges[static_cast<std::size_t>(c)], mask, s.tmp);
       if (s.options.open) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, s.kernel);
-      // findContours may modify its input in older OpenCV; it does not in 4.x, but
-      // the skin mask is read again below, so it works on a copy.
-      mask.copyTo(s.mask);
-      cv::findContours(s.mask, s.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+      // OpenCV 4 no longer modifies findContours' input, so the mask is kept as is
+      // for the distance transform and the face features below.
+      cv::findContours(mask, s.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
       s.order.clear();
       for (std::size_t i = 0; i < s.contours.size(); ++i) {
         const double area = cv::contourArea(s.contours[i]);
@@ -252,6 +259,21 @@ Status BlobTracker::detect(const ImageView& image, std::string_view source, Came
     }
   } catch (const cv::Exception& e) {
     return fail("acquire: " + std::string(source) + ": OpenCV failed on the frame: " + e.what());
+  }
+  if (window.x != 0 || window.y != 0) {
+    const glm::vec2 d(static_cast<float>(window.x), static_cast<float>(window.y));
+    for (auto& cls : out.classes) {
+      for (int i = 0; i < cls.count; ++i) {
+        Blob& b = cls.blobs[static_cast<std::size_t>(i)];
+        b.centroid += d;
+        b.box.x += window.x;
+        b.box.y += window.y;
+      }
+    }
+    out.torso_core += d;
+    out.hips_core += d;
+    for (std::size_t k = 0; k < out.face_features.size(); ++k)
+      if (out.face_feature_area[k] > 0.0f) out.face_features[k] += d;
   }
   return {};
 }

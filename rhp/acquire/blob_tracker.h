@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <glm/vec2.hpp>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -100,9 +101,12 @@ class BlobTracker {
   BlobTracker& operator=(BlobTracker&&) noexcept;
   ~BlobTracker();
 
-  // Finds the blobs of a BGR (3 channels) or RGBA (4 channels) image. A view
-  // whose sizes do not add up is refused, naming `source`.
-  Status detect(const ImageView& image, std::string_view source, CameraBlobs& out);
+  // Finds the blobs of a BGR (3 channels) or RGBA (4 channels) image, within
+  // `region` when given (the rig passes where it expects the person; the
+  // rest of the frame costs nothing); coordinates are the image's either way.
+  // A view whose sizes do not add up is refused, naming `source`.
+  Status detect(const ImageView& image, std::string_view source, CameraBlobs& out,
+                std::optional<PixelRect> region = std::nullopt);
 
   const ColourModel& colours() const;
   void set_colours(const ColourModel& colours);

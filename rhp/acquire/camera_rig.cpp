@@ -240,10 +240,34 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
                   std::to_string(c.width) + "x" + std::to_string(c.height) + " camera");
     }
   }
+  // Where to look: round every point's predicted pixel, with room for a
+  // hand thrown up or out; the whole frame until every point is tracked.
+  bool all_tracked = true;
+  for (const Track& t : s.tracks) all_tracked = all_tracked && t.tracked;
   for (int i = 0; i < n; ++i) {
+    std::optional<PixelRect> region;
+    if (all_tracked && s.options.search_margin_px > 0.0) {
+      glm::dvec2 lo(1e9), hi(-1e9);
+      bool ok = true;
+      for (int p = 0; p < kRigPointCount && ok; ++p) {
+        const auto e =
+            project(s.cameras[static_cast<std::size_t>(i)], s.predicted(static_cast<RigPoint>(p), t_us));
+        ok = e.has_value();
+        if (e) {
+          lo = glm::min(lo, *e);
+          hi = glm::max(hi, *e);
+        }
+      }
+      if (ok) {
+        const double m = s.options.search_margin_px;
+        const int x0 = static_cast<int>(std::floor(lo.x - m)), y0 = static_cast<int>(std::floor(lo.y - m));
+        const int x1 = static_cast<int>(std::ceil(hi.x + m)), y1 = static_cast<int>(std::ceil(hi.y + m));
+        region = PixelRect{x0, y0, x1 - x0, y1 - y0};
+      }
+    }
     if (Status st = s.trackers[static_cast<std::size_t>(i)].detect(
             images[static_cast<std::size_t>(i)], camera_label(s.cameras[static_cast<std::size_t>(i)], i),
-            s.blobs[static_cast<std::size_t>(i)]);
+            s.blobs[static_cast<std::size_t>(i)], region);
         !st.ok())
       return st;
   }

@@ -41,6 +41,9 @@ struct RigOptions {
   // joint was predicted and still be that joint.
   double gate_px = 90.0;
   double hand_gate_px = 160.0;
+  // While every point is tracked, each camera looks only within this margin
+  // of the box round the points' predicted pixels (0: always the whole frame).
+  double search_margin_px = 120.0;
   // The first frames (and after a loss) search most of the image.
   double acquire_gate_px = 400.0;
   // A triangulated joint whose views disagree by more than this is refit without the worst view.
