@@ -26,7 +26,6 @@ struct Rendered {
   std::vector<body::BodyFrame> truth;
   std::vector<acquire::CameraModel> cameras;
   std::vector<symbol::ViewTarget> view;
-  std::vector<std::vector<std::uint8_t>> calibration_pose;  // [camera]
   std::vector<ScriptedGesture> script;
 };
 
@@ -62,7 +61,6 @@ class CaptureLoopTest : public ::testing::Test {
                                                rendered_->truth[static_cast<std::size_t>(k)]);
         ASSERT_TRUE(st.ok()) << st.error().message;
       }
-      ASSERT_TRUE(loop.value()->render_pose(body::Pose::identity(), rendered_->calibration_pose).ok());
     }
   }
   static void TearDownTestSuite() {
@@ -101,7 +99,9 @@ double percentile(std::vector<double> xs, double q) {
   return xs.empty() ? 0.0 : xs[static_cast<std::size_t>(q * static_cast<double>(xs.size() - 1))];
 }
 
-TEST_F(CaptureLoopTest, TrackedJointsFollowTheFigure) {
+// One test for the joints and the symbols: every case of this fixture renders
+// the whole loop again (CTest runs each in its own process).
+TEST_F(CaptureLoopTest, JointsFollowTheFigureAndSymbolsTheScript) {
   for (int cameras : {3, 2}) {
     const auto frames = track(cameras);
     std::vector<double> err;
@@ -176,9 +176,8 @@ TEST_F(CaptureLoopTest, TrackedJointsFollowTheFigure) {
     EXPECT_LT(percentile(err, 0.95), 0.12) << cameras << " cameras";
     EXPECT_LT(missing, static_cast<int>(frames.size() * 6 / 20)) << cameras << " cameras";
   }
-}
 
-TEST_F(CaptureLoopTest, SymbolsFollowTheScriptAndNothingWhileIdle) {
+  // The symbols, from the three cameras' frames.
   const auto frames = track(3);
   symbol::Symbolizer sym;
   ASSERT_TRUE(sym.set_view(rendered_->view).ok());
@@ -215,12 +214,48 @@ TEST_F(CaptureLoopTest, SymbolsFollowTheScriptAndNothingWhileIdle) {
   }
 }
 
-TEST_F(CaptureLoopTest, TheCalibrationPoseTeachesColoursAndHeight) {
-  auto rig = acquire::CameraRig::create(rendered_->cameras, acquire::ColourModel::defaults(),
-                                        acquire::BodyDimensions{1.5});
+// The rig's cameras and the T-pose drawn by them, without the script's frames.
+class CalibrationPoseTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    setenv("RHP_ASSETS", (std::string(RHP_SOURCE_DIR) + "/assets").c_str(), 0);
+    game::render::ContextOptions co;
+    co.width = 640;
+    co.height = 480;
+    auto context = game::render::Context::create(co);
+    ASSERT_TRUE(context.ok()) << context.error().message;
+    auto models = load_site_models();
+    ASSERT_TRUE(models.ok()) << models.error().message;
+    auto library = load_pack_library(models.value());
+    ASSERT_TRUE(library.ok()) << library.error().message;
+    CaptureLoopSpec spec;
+    spec.script = default_capture_script();
+    auto loop = CaptureLoop::create(spec, models.value(), library.value(), context.value());
+    ASSERT_TRUE(loop.ok()) << loop.error().message;
+    cameras_ = new std::vector<acquire::CameraModel>(loop.value()->cameras());
+    pose_ = new std::vector<std::vector<std::uint8_t>>();
+    ASSERT_TRUE(loop.value()->render_pose(body::Pose::identity(), *pose_).ok());
+  }
+  static void TearDownTestSuite() {
+    delete cameras_;
+    delete pose_;
+  }
+  static std::vector<acquire::ImageView> views(const std::vector<std::vector<std::uint8_t>>& images) {
+    std::vector<acquire::ImageView> v;
+    for (const auto& img : images) v.push_back(acquire::ImageView{640, 480, 3, 640 * 3, img});
+    return v;
+  }
+  static std::vector<acquire::CameraModel>* cameras_;
+  static std::vector<std::vector<std::uint8_t>>* pose_;
+};
+std::vector<acquire::CameraModel>* CalibrationPoseTest::cameras_ = nullptr;
+std::vector<std::vector<std::uint8_t>>* CalibrationPoseTest::pose_ = nullptr;
+
+TEST_F(CalibrationPoseTest, TeachesColoursAndHeight) {
+  auto rig =
+      acquire::CameraRig::create(*cameras_, acquire::ColourModel::defaults(), acquire::BodyDimensions{1.5});
   ASSERT_TRUE(rig.ok());
-  const Status st =
-      rig.value().learn_from_calibration_pose(views(rendered_->calibration_pose, 3), glm::dvec3(0.0));
+  const Status st = rig.value().learn_from_calibration_pose(views(*pose_), glm::dvec3(0.0));
   ASSERT_TRUE(st.ok()) << st.error().message;
   EXPECT_NEAR(rig.value().body().height_m, 1.7, 0.05);
   // The learned shirt range holds the pack's blue (H ≈ 109) and not the skin.
@@ -229,11 +264,11 @@ TEST_F(CaptureLoopTest, TheCalibrationPoseTeachesColoursAndHeight) {
   EXPECT_FALSE(shirt.contains(12, 88, 230));
 }
 
-TEST_F(CaptureLoopTest, AFrameOfTheWrongSizeIsRefusedByCamera) {
-  auto rig = acquire::CameraRig::create(rendered_->cameras);
+TEST_F(CalibrationPoseTest, AFrameOfTheWrongSizeIsRefusedByCamera) {
+  auto rig = acquire::CameraRig::create(*cameras_);
   ASSERT_TRUE(rig.ok());
   std::vector<std::uint8_t> small(320 * 240 * 3);
-  std::vector<acquire::ImageView> v = views(rendered_->images[0], 3);
+  std::vector<acquire::ImageView> v = views(*pose_);
   v[1] = acquire::ImageView{320, 240, 3, 320 * 3, small};
   body::BodyFrame out;
   const Status st = rig.value().process(v, 0, out);
@@ -244,4 +279,3 @@ TEST_F(CaptureLoopTest, AFrameOfTheWrongSizeIsRefusedByCamera) {
 
 }  // namespace
 }  // namespace rhp::app
-
