@@ -87,14 +87,11 @@ struct CameraRig::State {
   RigOptions options;
   std::array<Track, kRigPointCount> tracks{};
   Track facing;
-  std::int64_t last_us = 0;
-  bool started = false;
   RigFrameStats stats;
   // Per camera, per point: the observed pixel (distorted) and whether there is one.
   std::vector<std::array<std::optional<glm::dvec2>, kRigPointCount>> seen;
   std::vector<std::optional<glm::dvec2>> head_width_px;
   std::vector<std::optional<glm::dvec2>> face_px;
-  std::vector<bool> head_without_face;
   std::vector<ViewObservation> observations;
 
   // Where a point should be now: its track moved on by its velocity (for at
@@ -199,7 +196,6 @@ Expected<CameraRig> CameraRig::create(std::vector<CameraModel> cameras, ColourMo
   s->seen.resize(n);
   s->head_width_px.resize(n);
   s->face_px.resize(n);
-  s->head_without_face.resize(n);
   s->observations.reserve(n);
   for (Track& t : s->tracks) t.filter = OneEuroFilter(options.filter);
   s->facing.filter = OneEuroFilter(options.filter);
@@ -220,7 +216,6 @@ void CameraRig::reset() {
   }
   s_->facing.tracked = false;
   s_->facing.filter.reset();
-  s_->started = false;
 }
 
 Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, body::BodyFrame& out) {
@@ -281,7 +276,6 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
     seen.fill(std::nullopt);
     s.head_width_px[ci].reset();
     s.face_px[ci].reset();
-    s.head_without_face[ci] = false;
     const CameraBlobs& b = s.blobs[ci];
     std::array<int, 3> skin{};
     s.associate(i, kSkinPoints, b[BlobClass::skin], t_us, skin);
@@ -293,8 +287,6 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
         s.head_width_px[ci] = glm::dvec2(blob.box.width, blob.box.height);
         if (b.face_feature_area[static_cast<std::size_t>(skin[k])] > 0.0f) {
           s.face_px[ci] = glm::dvec2(b.face_features[static_cast<std::size_t>(skin[k])]);
-        } else {
-          s.head_without_face[ci] = true;
         }
       }
     }
@@ -502,17 +494,17 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       const Joint elbow = side == 0 ? Joint::left_elbow : Joint::right_elbow;
       out[elbow].position =
           glm::vec3(solve_middle_joint(shoulder, wrist, kUpperArm * sc, kForearm * sc, hint));
-      out[elbow].confidence = 0.5f *
-                              std::min(out[Joint::torso].confidence,
-                                       out[side == 0 ? Joint::left_hand : Joint::right_hand].confidence) *
-                              2.0f;
+      // A solved joint is as sure as the points it is solved from.
+      out[elbow].confidence = std::min(out[Joint::torso].confidence,
+                                       out[side == 0 ? Joint::left_hand : Joint::right_hand].confidence);
     }
     if (ok(RigPoint::hips) && ok(foot)) {
       const glm::dvec3 hip = pos(RigPoint::hips) - up * (kHipDown * sc) + left * (sx * kHipOut * sc);
       const glm::dvec3 ankle = pos(foot) + up * (kAnkleUp * sc);
       const Joint knee = side == 0 ? Joint::left_knee : Joint::right_knee;
       out[knee].position = glm::vec3(solve_middle_joint(hip, ankle, kThigh * sc, kShin * sc, forward));
-      out[knee].confidence = std::min(out[side == 0 ? Joint::left_foot : Joint::right_foot].confidence, 1.0f);
+      out[knee].confidence = std::min(out[Joint::torso].confidence > 0.0f ? 1.0f : 0.5f,
+                                      out[side == 0 ? Joint::left_foot : Joint::right_foot].confidence);
     }
   }
   if (s.facing.tracked) {
@@ -520,8 +512,6 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
     out.facing_confidence = static_cast<float>(facing ? facing_conf : 0.25);
   }
   s.stats.facing_views = face_views;
-  s.last_us = t_us;
-  s.started = true;
   return {};
 }
 
