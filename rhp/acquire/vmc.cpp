@@ -215,7 +215,9 @@ Status VmcDecoder::message(std::size_t begin, std::size_t end, State& state) {
     }
     std::array<float, 7> v{};
     for (int i = 0; i < 7; ++i) {
-      v[i] = argv[i + 1]->f;
+      // liblo packs arguments at 4-byte offsets, but lo_arg (it holds doubles)
+      // wants 8: read the bytes rather than the union member.
+      std::memcpy(&v[i], argv[i + 1], sizeof(float));
       if (!std::isfinite(v[i])) {
         return fail(where(begin) + std::string(address) + " argument " + std::to_string(i + 1) +
                     " is not finite");
@@ -236,7 +238,7 @@ Status VmcDecoder::message(std::size_t begin, std::size_t end, State& state) {
       state.root = local;
       return {};
     }
-    const char* name = &argv[0]->s;
+    const char* name = reinterpret_cast<const char*>(argv[0]);
     const auto bone = bone_from_unity_name(std::string_view(name, strnlen(name, kMaxVmcBoneNameLength + 1)));
     if (!bone) {
       ++state.unknown_bones;
