@@ -1,5 +1,7 @@
 #include "rhp/acquire/camera_model.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -37,25 +39,42 @@ std::string where(const std::string& path, std::size_t index, const char* key) {
   return path + ": camera " + std::to_string(index) + ": '" + key + "'";
 }
 
-// A matrix node as CV_64F, or an error naming the file, camera and key.
-Expected<cv::Mat> read_matrix(const cv::FileNode& cam, const std::string& path, std::size_t index,
+// A matrix node (OpenCV's !!opencv-matrix: rows, cols, dt, data) as CV_64F,
+// or an error naming the file, camera and key. The size is checked before
+// anything is allocated: a rig's matrices are at most 3x3 (or 1x5 / 5x1).
+Expected<cv::Mat> read_matrix(const YAML::Node& cam, const std::string& path, std::size_t index,
                               const char* key) {
-  const cv::FileNode node = cam[key];
-  if (node.empty()) return fail(where(path, index, key) + ": missing key");
-  if (!node.isMap()) return fail(where(path, index, key) + ": not an !!opencv-matrix");
-  cv::Mat m;
+  const YAML::Node node = cam[key];
+  if (!node) return fail(where(path, index, key) + ": missing key");
+  if (!node.IsMap()) return fail(where(path, index, key) + ": not an !!opencv-matrix");
+  constexpr int kMaxMatrixSide = 5;
+  int rows = 0, cols = 0;
   try {
-    node >> m;
-  } catch (const cv::Exception& e) {
-    return fail(where(path, index, key) + ": unreadable matrix: " + detail::cv_message(e));
+    rows = node["rows"].as<int>();
+    cols = node["cols"].as<int>();
+  } catch (const YAML::Exception&) {
+    rows = cols = 0;
   }
-  if (m.empty() || m.channels() != 1)
-    return fail(where(path, index, key) + ": empty or multi-channel matrix");
-  cv::Mat d;
-  m.convertTo(d, CV_64F);
-  for (int r = 0; r < d.rows; ++r)
-    for (int c = 0; c < d.cols; ++c)
-      if (!std::isfinite(d.at<double>(r, c))) return fail(where(path, index, key) + ": non-finite entry");
+  if (rows < 1 || cols < 1 || rows > kMaxMatrixSide || cols > kMaxMatrixSide) {
+    return fail(where(path, index, key) + ": a matrix needs integer rows and cols of 1.." +
+                std::to_string(kMaxMatrixSide));
+  }
+  const YAML::Node data = node["data"];
+  if (!data || !data.IsSequence() || data.size() != static_cast<std::size_t>(rows * cols)) {
+    return fail(where(path, index, key) + ": 'data' must be a sequence of " + std::to_string(rows * cols) +
+                " numbers");
+  }
+  cv::Mat d(rows, cols, CV_64F);
+  for (int i = 0; i < rows * cols; ++i) {
+    double v = 0.0;
+    try {
+      v = data[static_cast<std::size_t>(i)].as<double>();
+    } catch (const YAML::Exception&) {
+      return fail(where(path, index, key) + ": entry " + std::to_string(i) + " is not a number");
+    }
+    if (!std::isfinite(v)) return fail(where(path, index, key) + ": non-finite entry");
+    d.at<double>(i / cols, i % cols) = v;
+  }
   return d;
 }
 
@@ -63,20 +82,23 @@ std::string size_text(const cv::Mat& m) { return std::to_string(m.rows) + "x" + 
 
 bool is_vector3(const cv::Mat& m) { return (m.rows == 3 && m.cols == 1) || (m.rows == 1 && m.cols == 3); }
 
-Expected<int> read_int(const cv::FileNode& cam, const std::string& path, std::size_t index, const char* key) {
-  const cv::FileNode node = cam[key];
-  if (node.empty()) return fail(where(path, index, key) + ": missing key");
-  if (!node.isInt()) return fail(where(path, index, key) + ": not an integer");
-  return static_cast<int>(node);
+Expected<int> read_int(const YAML::Node& cam, const std::string& path, std::size_t index, const char* key) {
+  const YAML::Node node = cam[key];
+  if (!node) return fail(where(path, index, key) + ": missing key");
+  try {
+    if (node.IsScalar()) return node.as<int>();
+  } catch (const YAML::Exception&) {
+  }
+  return fail(where(path, index, key) + ": not an integer");
 }
 
-Expected<CameraModel> read_camera(const cv::FileNode& cam, const std::string& path, std::size_t index) {
-  if (!cam.isMap()) return fail(path + ": camera " + std::to_string(index) + ": not a map");
+Expected<CameraModel> read_camera(const YAML::Node& cam, const std::string& path, std::size_t index) {
+  if (!cam.IsMap()) return fail(path + ": camera " + std::to_string(index) + ": not a map");
   CameraModel c;
-  const cv::FileNode name = cam["name"];
-  if (name.empty()) return fail(where(path, index, "name") + ": missing key");
-  if (!name.isString()) return fail(where(path, index, "name") + ": not a string");
-  c.name = static_cast<std::string>(name);
+  const YAML::Node name = cam["name"];
+  if (!name) return fail(where(path, index, "name") + ": missing key");
+  if (!name.IsScalar()) return fail(where(path, index, "name") + ": not a string");
+  c.name = name.Scalar();
   if (!valid_name(c.name) || c.name.front() == ' ' || c.name.back() == ' ')
     return fail(where(path, index, "name") + ": want 1.." + std::to_string(kMaxNameLength) +
                 " of A-Z a-z 0-9 _ - . and inner spaces");
@@ -135,10 +157,13 @@ Expected<CameraModel> read_camera(const cv::FileNode& cam, const std::string& pa
     return fail(where(path, index, "translation") + ": is " + size_text(*t) + ", want 3x1");
   c.translation = detail::to_glm_vec3(*t);
 
-  const cv::FileNode rms = cam["reprojection_error"];
-  if (rms.empty()) return fail(where(path, index, "reprojection_error") + ": missing key");
-  if (!rms.isReal() && !rms.isInt()) return fail(where(path, index, "reprojection_error") + ": not a number");
-  c.reprojection_error_px = static_cast<double>(rms);
+  const YAML::Node rms = cam["reprojection_error"];
+  if (!rms) return fail(where(path, index, "reprojection_error") + ": missing key");
+  try {
+    c.reprojection_error_px = rms.as<double>();
+  } catch (const YAML::Exception&) {
+    return fail(where(path, index, "reprojection_error") + ": not a number");
+  }
   return c;
 }
 
@@ -238,27 +263,36 @@ Expected<std::vector<CameraModel>> parse_cameras(std::string_view text, const st
   if (text.size() > kMaxRigFileBytes)
     return fail(path + ": " + std::to_string(text.size()) + " bytes, a rig file is at most " +
                 std::to_string(kMaxRigFileBytes));
+  // Rig files are written by OpenCV's FileStorage (so OpenCV reads them too)
+  // but read here with yaml-cpp: OpenCV's own YAML reader aborts the process on
+  // some malformed documents (found by the camera_rig fuzz target), and a rig
+  // file is outside data. OpenCV's "%YAML:1.0" first line is not a standard
+  // directive, so it is skipped.
+  std::string_view body = text;
+  if (body.rfind("%YAML:", 0) == 0) {
+    const std::size_t eol = body.find('\n');
+    body = eol == std::string_view::npos ? std::string_view() : body.substr(eol + 1);
+  }
   std::vector<CameraModel> out;
   try {
-    cv::FileStorage fs;
-    // MEMORY: `text` is the content; an empty buffer is not a document.
-    if (text.empty() || !fs.open(std::string(text), cv::FileStorage::READ | cv::FileStorage::MEMORY |
-                                                        cv::FileStorage::FORMAT_YAML))
-      return fail(path + ": cannot open as YAML");
-    const cv::FileNode cams = fs["cameras"];
-    if (cams.empty()) return fail(path + ": missing key 'cameras' (a sequence of cameras)");
-    if (!cams.isSeq()) return fail(path + ": 'cameras' is not a sequence");
+    const YAML::Node doc = YAML::Load(std::string(body));
+    if (!doc.IsMap()) return fail(path + ": cannot open as YAML (not a map of keys)");
+    const YAML::Node cams = doc["cameras"];
+    if (!cams) return fail(path + ": missing key 'cameras' (a sequence of cameras)");
+    if (!cams.IsSequence()) return fail(path + ": 'cameras' is not a sequence");
     if (cams.size() > kMaxCameras)
       return fail(path + ": 'cameras' has " + std::to_string(cams.size()) + " entries, at most " +
                   std::to_string(kMaxCameras) + " in a rig");
     if (cams.size() == 0) return fail(path + ": 'cameras' is empty");
     for (std::size_t i = 0; i < cams.size(); ++i) {
-      auto c = read_camera(cams[static_cast<int>(i)], path, i);
+      auto c = read_camera(cams[i], path, i);
       if (!c) return c.error();
       out.push_back(std::move(*c));
     }
+  } catch (const YAML::Exception& e) {
+    return fail(path + ": cannot open as YAML: " + e.what());
   } catch (const cv::Exception& e) {
-    return fail(path + ": not a rig file OpenCV can parse as YAML: " + detail::cv_message(e));
+    return fail(path + ": not a rig file: " + detail::cv_message(e));
   }
   return out;
 }

@@ -235,6 +235,19 @@ TEST(CameraRig, RefusesAWrongSizedCameraMatrix) {
               HasSubstr("two_by_three.yaml: camera 0: 'camera_matrix': is 2x3, want 3x3"));
 }
 
+// OpenCV allocates a matrix's declared size before reading its data: a file
+// declaring a huge one must be refused before that (the fuzzer's find).
+TEST(CameraRig, RefusesAHugeMatrixBeforeAllocatingIt) {
+  std::string text = rig_yaml(camera_yaml("[ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]"));
+  text.replace(text.find("rows: 3"), 7, "rows: 100000");
+  text.replace(text.find("cols: 3"), 7, "cols: 100000");
+  const std::string path = write_file("huge.yaml", text);
+  auto rig = load_cameras(path);
+  ASSERT_FALSE(rig.ok());
+  EXPECT_THAT(rig.error().message,
+              HasSubstr("huge.yaml: camera 0: 'camera_matrix': a matrix needs integer rows and cols of 1..5"));
+}
+
 TEST(CameraRig, RefusesAMirrorAsRotation) {
   const std::string path = write_file(
       "mirror.yaml",
@@ -272,7 +285,7 @@ TEST(CameraRig, RefusesAFileThatIsNotYaml) {
   const std::string path = write_file("garbage.yaml", "\x01\x02 {{{ [[[ this : is : not : yaml\n\t- ]\n");
   auto rig = load_cameras(path);
   ASSERT_FALSE(rig.ok());
-  EXPECT_THAT(rig.error().message, HasSubstr("garbage.yaml: not a rig file OpenCV can parse as YAML"));
+  EXPECT_THAT(rig.error().message, HasSubstr("garbage.yaml: cannot open as YAML: yaml-cpp: error at line 1"));
 }
 
 TEST(CameraRig, RefusesYamlWithoutCameras) {
