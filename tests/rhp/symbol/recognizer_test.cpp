@@ -616,11 +616,13 @@ TEST(Recognizer, HandHoveringAtTheThresholdDoesNotFlicker) {
 }
 
 TEST(Recognizer, PointingAtTheEdgeOfATargetsConeDoesNotFlicker) {
-  // Aimed 9..15° to the side of P2 (the enter angle is 12°; the estimated
+  // Aimed 9..18° to the side of P2 (the enter angle is 12°; the estimated
   // shoulder shifts the measured angle a little) with 5 mm noise for 4 s: it
-  // may start as a direction and then settle on P2, but never swaps back.
+  // may start as a direction and then settle on P2, but never swaps back. The
+  // sweep reaches 6° past the enter angle so that which offsets fall on which
+  // side does not hang on the compiler's rounding (clang and gcc differ at 15°).
   int as_direction = 0, as_participant = 0;
-  for (float offset = 9.0f; offset <= 15.0f; offset += 1.0f) {
+  for (float offset = 9.0f; offset <= 18.0f; offset += 1.0f) {
     const glm::vec3 edge = aim_at(1, view_direction(kTargetYaw[1] - offset, -5.0f));
     Recognizer r = with_view();
     const Script s = {{0, rest()},
