@@ -244,8 +244,9 @@ TEST(CameraRig, RefusesAHugeMatrixBeforeAllocatingIt) {
   const std::string path = write_file("huge.yaml", text);
   auto rig = load_cameras(path);
   ASSERT_FALSE(rig.ok());
-  EXPECT_THAT(rig.error().message,
-              HasSubstr("huge.yaml: camera 0: 'camera_matrix': a matrix needs integer rows and cols of 1..5"));
+  EXPECT_THAT(
+      rig.error().message,
+      HasSubstr("huge.yaml: camera 0: 'camera_matrix': a matrix needs integer rows and cols of 1..5"));
 }
 
 TEST(CameraRig, RefusesAMirrorAsRotation) {
