@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "game/render/context.h"
 #include "rhp/acquire/camera_rig.h"
@@ -29,38 +31,55 @@ struct Rendered {
   std::vector<ScriptedGesture> script;
 };
 
+// What a loop needs to draw: an offscreen context of the cameras' size, the
+// site's models and packs, and the loop itself (destroyed first).
+struct LoopWorld {
+  std::optional<game::render::Context> context;
+  std::optional<SiteModels> models;
+  std::optional<game::present::PackLibrary> library;
+  std::unique_ptr<CaptureLoop> loop;
+};
+
+void open_loop(double fps, LoopWorld& w) {
+  setenv("RHP_ASSETS", (std::string(RHP_SOURCE_DIR) + "/assets").c_str(), 0);
+  game::render::ContextOptions co;
+  co.width = 640;
+  co.height = 480;
+  auto context = game::render::Context::create(co);
+  ASSERT_TRUE(context.ok()) << context.error().message;
+  w.context.emplace(std::move(context).value());
+  auto models = load_site_models();
+  ASSERT_TRUE(models.ok()) << models.error().message;
+  w.models.emplace(std::move(models).value());
+  auto library = load_pack_library(*w.models);
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  w.library.emplace(std::move(library).value());
+  CaptureLoopSpec spec;
+  spec.script = default_capture_script();
+  spec.fps = fps;
+  auto loop = CaptureLoop::create(spec, *w.models, *w.library, *w.context);
+  ASSERT_TRUE(loop.ok()) << loop.error().message;
+  w.loop = std::move(loop).value();
+}
+
 class CaptureLoopTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    setenv("RHP_ASSETS", (std::string(RHP_SOURCE_DIR) + "/assets").c_str(), 0);
-    game::render::ContextOptions co;
-    co.width = 640;
-    co.height = 480;
-    auto context = game::render::Context::create(co);
-    ASSERT_TRUE(context.ok()) << context.error().message;
-    auto models = load_site_models();
-    ASSERT_TRUE(models.ok()) << models.error().message;
-    auto library = load_pack_library(models.value());
-    ASSERT_TRUE(library.ok()) << library.error().message;
-    CaptureLoopSpec spec;
-    spec.script = default_capture_script();
     // 20 frames a second keeps the loop short; the recognisers go by timestamps.
-    spec.fps = 20.0;
-    {
-      auto loop = CaptureLoop::create(spec, models.value(), library.value(), context.value());
-      ASSERT_TRUE(loop.ok()) << loop.error().message;
-      rendered_ = new Rendered();
-      rendered_->cameras = loop.value()->cameras();
-      rendered_->view = loop.value()->view_targets();
-      rendered_->script = spec.script;
-      const int n = loop.value()->frame_count();
-      rendered_->images.resize(static_cast<std::size_t>(n));
-      rendered_->truth.resize(static_cast<std::size_t>(n));
-      for (int k = 0; k < n; ++k) {
-        const Status st = loop.value()->render(k, rendered_->images[static_cast<std::size_t>(k)],
-                                               rendered_->truth[static_cast<std::size_t>(k)]);
-        ASSERT_TRUE(st.ok()) << st.error().message;
-      }
+    LoopWorld w;
+    open_loop(20.0, w);
+    if (!w.loop) return;
+    rendered_ = new Rendered();
+    rendered_->cameras = w.loop->cameras();
+    rendered_->view = w.loop->view_targets();
+    rendered_->script = w.loop->spec().script;
+    const int n = w.loop->frame_count();
+    rendered_->images.resize(static_cast<std::size_t>(n));
+    rendered_->truth.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      const Status st = w.loop->render(k, rendered_->images[static_cast<std::size_t>(k)],
+                                       rendered_->truth[static_cast<std::size_t>(k)]);
+      ASSERT_TRUE(st.ok()) << st.error().message;
     }
   }
   static void TearDownTestSuite() {
@@ -218,23 +237,12 @@ TEST_F(CaptureLoopTest, JointsFollowTheFigureAndSymbolsTheScript) {
 class CalibrationPoseTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    setenv("RHP_ASSETS", (std::string(RHP_SOURCE_DIR) + "/assets").c_str(), 0);
-    game::render::ContextOptions co;
-    co.width = 640;
-    co.height = 480;
-    auto context = game::render::Context::create(co);
-    ASSERT_TRUE(context.ok()) << context.error().message;
-    auto models = load_site_models();
-    ASSERT_TRUE(models.ok()) << models.error().message;
-    auto library = load_pack_library(models.value());
-    ASSERT_TRUE(library.ok()) << library.error().message;
-    CaptureLoopSpec spec;
-    spec.script = default_capture_script();
-    auto loop = CaptureLoop::create(spec, models.value(), library.value(), context.value());
-    ASSERT_TRUE(loop.ok()) << loop.error().message;
-    cameras_ = new std::vector<acquire::CameraModel>(loop.value()->cameras());
+    LoopWorld w;
+    open_loop(20.0, w);
+    if (!w.loop) return;
+    cameras_ = new std::vector<acquire::CameraModel>(w.loop->cameras());
     pose_ = new std::vector<std::vector<std::uint8_t>>();
-    ASSERT_TRUE(loop.value()->render_pose(body::Pose::identity(), *pose_).ok());
+    ASSERT_TRUE(w.loop->render_pose(body::Pose::identity(), *pose_).ok());
   }
   static void TearDownTestSuite() {
     delete cameras_;
