@@ -1,5 +1,5 @@
 # Tests mirror the source tree: tests/<module path>/ holds one file per header.
-foreach(module core body json acquire symbol behavior motion figure)
+foreach(module core body json acquire symbol behavior motion figure voice)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rhp/${module}/CMakeLists.txt)
     add_subdirectory(rhp/${module})
   endif()
