@@ -137,6 +137,7 @@ void LockstepHost::on_message(PeerId peer, std::span<const std::uint8_t> bytes) 
     if (auto* input = std::get_if<Input>(&msg)) return on_input(peer, site, *input);
     if (auto* report = std::get_if<ChecksumReport>(&msg)) return on_report(peer, site, *report);
   }
+  if (auto* voice = std::get_if<Voice>(&msg)) return on_voice(peer, site, *voice);
   ++counters_.unexpected;
 }
 
@@ -220,6 +221,31 @@ void LockstepHost::send_snapshot(PeerId peer, Snapshot::Reason reason, std::int3
   }
   ++counters_.snapshots_sent;
   send(peer, Channel::snapshot, s);
+}
+
+void LockstepHost::on_voice(PeerId peer, Site& site, const Voice& m) {
+  const bool plays_seat = std::find(site.seats.begin(), site.seats.end(), m.seat) != site.seats.end();
+  if (!started_ || site.phase != Site::Phase::playing || !plays_seat) {
+    ++counters_.voice_refused;
+    return;
+  }
+  const std::int64_t now = clock_();
+  const double per_second = kMaxVoiceFramesPerSecond * static_cast<double>(site.seats.size());
+  if (site.voice_refill_us == 0) site.voice_allowance = per_second / 2.0;
+  site.voice_allowance =
+      std::min(per_second / 2.0,
+               site.voice_allowance + per_second * static_cast<double>(now - site.voice_refill_us) / 1e6);
+  site.voice_refill_us = now;
+  if (site.voice_allowance < 1.0) {
+    ++counters_.voice_refused;
+    return;
+  }
+  site.voice_allowance -= 1.0;
+  ++counters_.voice_relayed;
+  scratch_.clear();
+  encode(m, scratch_);
+  for (const auto& [other, s] : sites_)
+    if (other != peer && s.phase == Site::Phase::playing) transport_.send(other, Channel::voice, scratch_);
 }
 
 void LockstepHost::refuse(PeerId peer, const std::string& reason) {
@@ -413,6 +439,30 @@ void LockstepSite::submit(std::uint8_t seat, std::span<const std::uint8_t> bytes
   if (q.size() > kDelaySamples) q.pop_front();
 }
 
+bool LockstepSite::send_voice(std::uint8_t seat, std::span<const std::uint8_t> frame) {
+  if (phase_ != Phase::playing || frame.empty() || frame.size() > kMaxVoiceBytes) return false;
+  if (std::find(seats_.begin(), seats_.end(), seat) == seats_.end()) return false;
+  Voice v;
+  v.seat = seat;
+  v.frame.assign(frame.begin(), frame.end());
+  send(Channel::voice, v);
+  ++counters_.voice_sent;
+  return true;
+}
+
+bool LockstepSite::poll_voice(Voice& out) {
+  if (voice_in_.empty()) return false;
+  out = std::move(voice_in_.front());
+  voice_in_.pop_front();
+  return true;
+}
+
+double LockstepSite::expected_command_tick() const {
+  if (!clock_known_) return (world_ != nullptr ? world_->tick() : 0) + input_delay_;
+  const double host_us = static_cast<double>(clock_() + clock_offset_us_) + rtt_ms_ * 500.0;
+  return host_us / static_cast<double>(kTickUs) + input_delay_;
+}
+
 void LockstepSite::flush_input() {
   if (pending_input_.commands.empty()) return;
   pending_input_.sequence = next_sequence_++;
@@ -484,6 +534,15 @@ void LockstepSite::on_message(std::span<const std::uint8_t> bytes) {
     return;
   }
   if (auto* p = std::get_if<Pong>(&m)) return on_pong(*p);
+  if (auto* v = std::get_if<Voice>(&m); v && phase_ == Phase::playing) {
+    ++counters_.voice_received;
+    if (voice_in_.size() == kMaxQueuedVoice) {
+      voice_in_.pop_front();
+      ++counters_.voice_dropped;
+    }
+    voice_in_.push_back(std::move(*v));
+    return;
+  }
   if (phase_ == Phase::waiting || phase_ == Phase::playing) {
     if (auto* s = std::get_if<Snapshot>(&m)) return on_snapshot(*s);
     if (auto* b = std::get_if<TurnBundle>(&m)) return on_bundle(*b);

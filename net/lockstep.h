@@ -74,7 +74,16 @@ struct HostStats {
   std::uint64_t resyncs_confirmed = 0;
   std::int32_t last_recovery_ticks = -1;  // desync tick → first matching report after the reload
   std::uint64_t snapshots_sent = 0;
+  std::uint64_t voice_relayed = 0;  // voice frames taken in and forwarded to the other sites
+  std::uint64_t voice_refused = 0;  // for a seat the sender does not play, before the game, or over the rate
 };
+
+// A seat speaks one voice frame per 20 ms; the host forwards at most this many
+// per second per seat (with a burst of half a second), so a site cannot turn
+// the host into an amplifier.
+inline constexpr double kMaxVoiceFramesPerSecond = 60.0;
+// Voice frames a site holds for the app before it drops the oldest.
+inline constexpr std::size_t kMaxQueuedVoice = 512;
 
 class LockstepHost {
  public:
@@ -105,6 +114,8 @@ class LockstepHost {
     std::int32_t resync_from = -1;  // waiting for a matching report after this tick
     std::int32_t desync_tick = -1;
     std::int64_t last_heard_us = 0;
+    double voice_allowance = 0.0;  // frames it may still send (refilled at kMaxVoiceFramesPerSecond per seat)
+    std::int64_t voice_refill_us = 0;
   };
 
   void on_message(PeerId peer, std::span<const std::uint8_t> bytes);
@@ -112,6 +123,7 @@ class LockstepHost {
   void on_ready(PeerId peer, Site& site, const Ready& m);
   void on_input(PeerId peer, Site& site, const Input& m);
   void on_report(PeerId peer, Site& site, const ChecksumReport& m);
+  void on_voice(PeerId peer, Site& site, const Voice& m);
   void refuse(PeerId peer, const std::string& reason);
   void release(PeerId peer);
   void start();
@@ -181,6 +193,9 @@ struct SiteStats {
   std::uint64_t unexpected = 0;
   std::uint64_t resyncs = 0;
   Percentiles command_delay_ms;  // own command: submitted → executed here
+  std::uint64_t voice_sent = 0;
+  std::uint64_t voice_received = 0;
+  std::uint64_t voice_dropped = 0;  // over kMaxQueuedVoice before the app took them
 };
 
 class LockstepSite {
@@ -193,6 +208,17 @@ class LockstepSite {
   void update();
   // Queues a command of one of this site's seats for the next input message.
   void submit(std::uint8_t seat, std::span<const std::uint8_t> bytes);
+  // Sends one voice frame of one of this site's seats on the voice channel,
+  // now. False (nothing sent) before the game plays, for a seat this site does
+  // not play, or for a frame empty or over kMaxVoiceBytes.
+  bool send_voice(std::uint8_t seat, std::span<const std::uint8_t> frame);
+  // The next voice frame the host forwarded from another site, if any.
+  bool poll_voice(Voice& out);
+  // The tick a command submitted now is expected to run on: the host's clock
+  // half a round trip from now, plus the input delay (fractional). Voice is
+  // tagged with it, so each site can play a word with the gesture made as it
+  // was spoken. Before the clock is known: the tick run here plus the delay.
+  double expected_command_tick() const;
 
   Phase phase() const { return phase_; }
   // Why the site is refused or lost, or what failed when opening the game.
@@ -242,6 +268,7 @@ class LockstepSite {
   std::map<std::uint8_t, std::deque<std::int64_t>> submitted_us_;  // per seat, in order
   std::deque<double> delays_ms_;
   std::map<std::int32_t, std::vector<std::uint8_t>> states_;  // recent report ticks, for dumps
+  std::deque<Voice> voice_in_;
   SiteStats counters_;
   std::vector<std::uint8_t> scratch_;
 };

@@ -17,7 +17,7 @@ constexpr std::string_view kMagic = "RHPREPLAY";
 constexpr std::size_t kPreambleBytes = 10;  // magic and format version
 constexpr std::size_t kMaxVaruintBytes = 10;
 
-enum class Record : std::uint8_t { header = 1, state = 2, ticks = 3, end = 4 };
+enum class Record : std::uint8_t { header = 1, state = 2, ticks = 3, end = 4, voice = 5 };
 
 const char* record_name(std::uint8_t type) {
   switch (static_cast<Record>(type)) {
@@ -29,6 +29,8 @@ const char* record_name(std::uint8_t type) {
       return "ticks";
     case Record::end:
       return "end";
+    case Record::voice:
+      return "voice";
   }
   return nullptr;
 }
@@ -212,6 +214,26 @@ Status ReplayWriter::end(std::int32_t last_tick, std::uint64_t checksum) {
   return {};
 }
 
+Status ReplayWriter::voice(std::uint8_t seat, std::span<const std::uint8_t> frame) {
+  if (!error_.empty()) return fail(error_);
+  const std::string where = "replay " + path_ + ": voice frame";
+  if (ended_) return fail(where + " after the end");
+  if (seat >= kMaxSeats) return fail(where + " of seat " + std::to_string(seat));
+  if (frame.empty() || frame.size() > kMaxVoiceBytes)
+    return fail(where + " of " + std::to_string(frame.size()) + " bytes (1 to " +
+                std::to_string(kMaxVoiceBytes) + ")");
+  if (voice_frames_ >= kMaxReplayVoiceFrames)
+    return fail(where + ": more than " + std::to_string(kMaxReplayVoiceFrames) + " in one file");
+  record_.clear();
+  BinaryWriter w(record_);
+  w.u8(seat);
+  w.varuint(frame.size());
+  w.bytes(frame);
+  if (auto st = write_record(static_cast<std::uint8_t>(Record::voice), record_); !st.ok()) return st;
+  ++voice_frames_;
+  return {};
+}
+
 // ---------------------------------------------------------------- reader
 
 Expected<Replay> parse_replay(std::span<const std::uint8_t> bytes, std::string_view name) {
@@ -327,6 +349,20 @@ Expected<Replay> parse_replay(std::span<const std::uint8_t> bytes, std::string_v
         commands += n;
         covered = last;
         replay.last_tick = covered;
+        break;
+      }
+      case Record::voice: {
+        Replay::VoiceFrame v;
+        v.seat = r.u8();
+        if (r.ok() && v.seat >= kMaxSeats)
+          r.fail("seat " + std::to_string(v.seat) + " is not below " + std::to_string(kMaxSeats));
+        if (r.ok() && replay.voice.size() >= kMaxReplayVoiceFrames)
+          r.fail("more than " + std::to_string(kMaxReplayVoiceFrames) + " voice frames");
+        const std::uint32_t n = r.count(kMaxVoiceBytes, "voice bytes");
+        if (r.ok() && n == 0) r.fail("an empty voice frame");
+        const auto b = r.bytes(n);
+        v.frame.assign(b.begin(), b.end());
+        if (r.ok()) replay.voice.push_back(std::move(v));
         break;
       }
       case Record::end: {

@@ -7,6 +7,8 @@
 //   state   i32 tick, varuint n, n bytes: a sim state to start from (a late join, a desync reload)
 //   ticks   i32 first tick, varuint span, varuint count, then per command varuint ticks since
 //           the previous one, u8 seat, u8 n and n command bytes (like a TurnBundle body)
+//   voice   u8 seat, varuint n, n bytes: one voice frame the site sent or heard (opaque here;
+//           the frame carries the tick it was spoken on, so it is not ordered with the ticks)
 //   end     i32 last tick, u64 final checksum (last, once)
 #pragma once
 
@@ -32,6 +34,7 @@ inline constexpr std::size_t kMaxReplayTickCommands = kMaxBundleEntries;   // co
 inline constexpr std::size_t kMaxReplayRecordBytes = kMaxStateBytes + 64;  // a state record and its fields
 inline constexpr std::size_t kMaxReplayCommands = std::size_t{1} << 22;  // in one file (~40 B each in memory)
 inline constexpr std::size_t kMaxReplaySegments = 1024;                  // state records in one file
+inline constexpr std::size_t kMaxReplayVoiceFrames = std::size_t{1} << 21;  // ~11 h of one speaker
 inline constexpr std::size_t kMaxReplayFileBytes = std::size_t{256}
                                                    << 20;  // read_replay refuses bigger files
 
@@ -60,6 +63,10 @@ class ReplayWriter {
   // buffered; a record is written, and flushed to the OS, when commands appear or every
   // kReplayFlushTicks ticks, so a process killed with kill -9 leaves a readable prefix.
   Status tick(std::int32_t tick, std::span<const TurnCommand> commands);
+  // One voice frame of `seat` (sent by this site or heard from another), as
+  // it went on the wire; written at once. Refused: a seat over kMaxSeats, a
+  // frame empty or over kMaxVoiceBytes, more than kMaxReplayVoiceFrames.
+  Status voice(std::uint8_t seat, std::span<const std::uint8_t> frame);
   // The game ended after `last_tick` (the last tick recorded) with this sim checksum.
   Status end(std::int32_t last_tick, std::uint64_t checksum);
 
@@ -80,6 +87,7 @@ class ReplayWriter {
   std::vector<std::uint8_t> record_;  // reused payload buffer
   std::size_t states_ = 0;            // state records written (the reader's kMaxReplaySegments)
   std::size_t commands_ = 0;          // commands recorded (the reader's kMaxReplayCommands)
+  std::size_t voice_frames_ = 0;      // voice records written (the reader's kMaxReplayVoiceFrames)
   bool ended_ = false;
 };
 
@@ -91,7 +99,12 @@ struct Replay {
     std::vector<TurnCommand> commands;  // ticks > start_tick, in order
   };
   std::vector<Segment> segments;
-  std::int32_t last_tick = -1;  // the last tick covered; -1 when no tick or state was recorded
+  struct VoiceFrame {
+    std::uint8_t seat = 0;
+    std::vector<std::uint8_t> frame;
+  };
+  std::vector<VoiceFrame> voice;  // in file order
+  std::int32_t last_tick = -1;    // the last tick covered; -1 when no tick or state was recorded
   std::optional<std::uint64_t> final_checksum;
   bool complete = false;  // an end record was read
 };

@@ -22,9 +22,10 @@ enum class Channel : std::uint8_t {
   control = 0,     // reliable, ordered: join, inputs, turn bundles, checksums
   snapshot = 1,    // reliable, ordered, a queue of its own: state transfers
   unreliable = 2,  // may be lost, duplicated or reordered: pings, pongs
+  voice = 3,       // unreliable too, on its own so voice never queues with turn traffic
 };
-inline constexpr std::size_t kChannelCount = 3;
-constexpr bool is_reliable(Channel c) { return c != Channel::unreliable; }
+inline constexpr std::size_t kChannelCount = 4;
+constexpr bool is_reliable(Channel c) { return c == Channel::control || c == Channel::snapshot; }
 
 // The largest message any transport carries (a 64-participant snapshot fits).
 inline constexpr std::size_t kMaxMessageBytes = std::size_t{1} << 20;

@@ -21,6 +21,7 @@ enum class Type : std::uint8_t {
   end,
   ping,
   pong,
+  voice,
 };
 
 void put_command(BinaryWriter& w, const CommandBytes& c) {
@@ -129,6 +130,14 @@ struct Encoder {
     w.u8(static_cast<std::uint8_t>(Type::pong));
     w.i64(m.site_time_us);
     w.i64(m.host_time_us);
+  }
+  void operator()(const Voice& m) {
+    RHP_ASSERT(!m.frame.empty() && m.frame.size() <= kMaxVoiceBytes,
+               "wire: voice frame empty or over kMaxVoiceBytes");
+    w.u8(static_cast<std::uint8_t>(Type::voice));
+    put_seat(w, m.seat);
+    w.varuint(m.frame.size());
+    w.bytes(m.frame);
   }
 };
 
@@ -239,6 +248,15 @@ Expected<Message> decode_body(Type type, BinaryReader& r) {
       m.host_time_us = r.i64();
       return Message{m};
     }
+    case Type::voice: {
+      Voice m;
+      m.seat = get_seat(r);
+      const std::uint32_t n = r.count(kMaxVoiceBytes, "voice bytes");
+      if (r.ok() && n == 0) r.fail("empty voice frame");
+      const auto b = r.bytes(n);
+      m.frame.assign(b.begin(), b.end());
+      return Message{std::move(m)};
+    }
   }
   return fail("net message: unknown type " + std::to_string(static_cast<int>(type)));
 }
@@ -343,9 +361,9 @@ Expected<Message> decode(std::span<const std::uint8_t> bytes) {
 }
 
 const char* message_name(const Message& m) {
-  static constexpr const char* kNames[] = {"hello",       "welcome",         "ready",    "refuse", "input",
-                                           "turn bundle", "checksum report", "snapshot", "end",    "ping",
-                                           "pong"};
+  static constexpr const char* kNames[] = {
+      "hello",           "welcome",  "ready", "refuse", "input", "turn bundle",
+      "checksum report", "snapshot", "end",   "ping",   "pong",  "voice"};
   return kNames[m.index()];
 }
 

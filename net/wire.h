@@ -28,6 +28,7 @@ inline constexpr std::int32_t kMaxBundleTicks = 600;                 // ticks on
 inline constexpr std::size_t kMaxBundleEntries = 2048;               // commands in one bundle
 inline constexpr std::size_t kMaxTextBytes = 512;                    // names, build ids, refusal reasons
 inline constexpr std::size_t kMaxStateBytes = std::size_t{1} << 19;  // a snapshot's sim state
+inline constexpr std::size_t kMaxVoiceBytes = 512;                   // one voice frame (its codec's packet)
 
 // One command's bytes, inline so queues of them do not allocate per command.
 struct CommandBytes {
@@ -135,8 +136,16 @@ struct Pong {
   std::int64_t host_time_us = 0;  // since the game started (negative before)
 };
 
-using Message =
-    std::variant<Hello, Welcome, Ready, Refuse, Input, TurnBundle, ChecksumReport, Snapshot, End, Ping, Pong>;
+// Site → host → every other site (the voice channel, unreliable): one voice
+// frame of `seat`. Opaque here like commands; the host forwards it only from
+// the site that plays `seat`.
+struct Voice {
+  std::uint8_t seat = 0;
+  std::vector<std::uint8_t> frame;  // 1..kMaxVoiceBytes
+};
+
+using Message = std::variant<Hello, Welcome, Ready, Refuse, Input, TurnBundle, ChecksumReport, Snapshot, End,
+                             Ping, Pong, Voice>;
 
 // Appends the encoding of `m` to `out`. Structs over their capacities are a
 // programmer error (asserted): the host and site build them within bounds.

@@ -152,6 +152,68 @@ TEST(Lockstep, ASiteCannotSendForAnotherSeat) {
   EXPECT_EQ(room.host_world.ran[0].seat, 0);
 }
 
+TEST(Lockstep, VoiceGoesToEveryOtherSiteOnlyFromTheSeatsOwner) {
+  Room room(3);
+  auto& a = room.add_site(0);
+  auto& b = room.add_site(1);
+  auto& c = room.add_site(2);
+  const std::vector<std::uint8_t> frame = {9, 8, 7};
+  EXPECT_FALSE(a.send_voice(0, frame));  // not playing yet
+  room.step(5);
+  ASSERT_EQ(a.phase(), LockstepSite::Phase::playing);
+  EXPECT_TRUE(a.send_voice(0, frame));
+  EXPECT_FALSE(a.send_voice(1, frame));  // seat 1 is b's: not even sent
+  EXPECT_FALSE(a.send_voice(0, {}));
+  room.step(2);
+  Voice v;
+  for (LockstepSite* s : {&b, &c}) {
+    ASSERT_TRUE(s->poll_voice(v));
+    EXPECT_EQ(v.seat, 0);
+    EXPECT_EQ(v.frame, frame);
+    EXPECT_FALSE(s->poll_voice(v));
+  }
+  EXPECT_FALSE(a.poll_voice(v));  // nobody hears themselves
+  EXPECT_EQ(room.host->stats().voice_relayed, 1u);
+  EXPECT_EQ(a.stats().voice_sent, 1u);
+  EXPECT_EQ(b.stats().voice_received, 1u);
+}
+
+TEST(Lockstep, TheHostRefusesVoiceForAForeignSeatAndOverTheRate) {
+  Room room(2);
+  room.add_site(0);
+  auto& b = room.add_site(1);
+  room.step(5);
+  // A forged message for seat 1 straight onto a's transport.
+  std::vector<std::uint8_t> bytes;
+  encode(Voice{1, {1, 2}}, bytes);
+  room.sites[0]->transport->send(0, Channel::voice, bytes);
+  room.step(2);
+  Voice v;
+  EXPECT_FALSE(b.poll_voice(v));
+  EXPECT_EQ(room.host->stats().voice_refused, 1u);
+  // One seat sending 200 frames at once: the burst allowance (half a second) gets through.
+  bytes.clear();
+  encode(Voice{0, {1, 2}}, bytes);
+  for (int i = 0; i < 200; ++i) room.sites[0]->transport->send(0, Channel::voice, bytes);
+  room.step(1);
+  const auto st = room.host->stats();
+  EXPECT_EQ(st.voice_relayed, static_cast<std::uint64_t>(kMaxVoiceFramesPerSecond / 2));
+  EXPECT_EQ(st.voice_refused, 1u + 200u - st.voice_relayed);
+}
+
+TEST(Lockstep, ExpectedCommandTickIsTheStampACommandGets) {
+  Room room(1);
+  auto& site = room.add_site(0);
+  room.step(40);  // pings have given the site the host's clock
+  ASSERT_EQ(site.phase(), LockstepSite::Phase::playing);
+  const double expected = site.expected_command_tick();
+  site.submit(0, kWave);
+  room.step(10);
+  ASSERT_EQ(room.host_world.ran.size(), 1u);
+  // On the loopback a round trip is two steps of one tick; the stamp is within a tick of the estimate.
+  EXPECT_NEAR(static_cast<double>(room.host_world.ran[0].tick), expected, 1.5);
+}
+
 TEST(Lockstep, ATakenSeatIsRefusedWithAMessage) {
   Room room(2);
   room.add_site(0);

@@ -3,6 +3,7 @@
 // record, and damage is refused with a message naming the byte.
 #include "net/replay_log.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +17,8 @@
 
 namespace rhp::net {
 namespace {
+
+using ::testing::HasSubstr;
 
 namespace fs = std::filesystem;
 
@@ -127,6 +130,30 @@ TEST_F(ReplayLog, RoundTripsAGame) {
   EXPECT_EQ(r->segments[0].commands, (std::vector<TurnCommand>{at5[0], at5[1], at50[0], at100[0]}));
   EXPECT_EQ(r->last_tick, 100);
   EXPECT_EQ(r->final_checksum, 0xabcdef0123456789ULL);
+  EXPECT_TRUE(r->complete);
+}
+
+TEST_F(ReplayLog, VoiceFramesRoundTripBetweenTheTicks) {
+  auto w = writer("voice.rhpreplay");
+  const std::vector<std::uint8_t> a = {1, 2, 3}, b(kMaxVoiceBytes, 7);
+  ASSERT_TRUE(w->tick(1, {}).ok());
+  ASSERT_TRUE(w->voice(2, a).ok());
+  ASSERT_TRUE(w->tick(2, {}).ok());
+  ASSERT_TRUE(w->voice(0, b).ok());
+  // Refused as the reader would refuse them, and the writer stays usable.
+  EXPECT_THAT(w->voice(static_cast<std::uint8_t>(kMaxSeats), a).error().message, HasSubstr("of seat 64"));
+  EXPECT_THAT(w->voice(0, {}).error().message, HasSubstr("of 0 bytes"));
+  ASSERT_TRUE(w->end(2, 5).ok());
+  EXPECT_THAT(w->voice(0, a).error().message, HasSubstr("after the end"));
+  w.reset();
+  auto r = read_replay(path("voice.rhpreplay"));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->voice.size(), 2u);
+  EXPECT_EQ(r->voice[0].seat, 2);
+  EXPECT_EQ(r->voice[0].frame, a);
+  EXPECT_EQ(r->voice[1].seat, 0);
+  EXPECT_EQ(r->voice[1].frame, b);
+  EXPECT_EQ(r->last_tick, 2);
   EXPECT_TRUE(r->complete);
 }
 

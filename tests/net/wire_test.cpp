@@ -3,14 +3,19 @@
 // refused with a message that names the field and the byte.
 #include "net/wire.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "rhp/core/binary.h"
+
 namespace rhp::net {
 namespace {
+
+using ::testing::HasSubstr;
 
 std::vector<std::uint8_t> encoded(const Message& m) {
   std::vector<std::uint8_t> out;
@@ -62,6 +67,7 @@ std::vector<Message> one_of_each() {
       End{9000},
       Ping{-5, 40, 3},
       Pong{123456789, -2000},
+      Voice{3, {1, 2, 3, 4, 5}},
   };
 }
 
@@ -207,9 +213,34 @@ TEST(WireCodec, EndPingPongRoundTrip) {
   EXPECT_EQ(pong.host_time_us, -1);
 }
 
+TEST(WireCodec, VoiceRoundTripsAndRefusesEmptyOrOversizedFrames) {
+  Voice full{static_cast<std::uint8_t>(kMaxSeats - 1), std::vector<std::uint8_t>(kMaxVoiceBytes, 0xa5)};
+  const Voice back = round_trip(full);
+  EXPECT_EQ(back.seat, kMaxSeats - 1);
+  EXPECT_EQ(back.frame, full.frame);
+
+  // version, type (voice = 12), seat, length 0: no frame.
+  const std::vector<std::uint8_t> empty = {kWireVersion, 12, 0, 0};
+  auto e = decode(empty);
+  ASSERT_FALSE(e.ok());
+  EXPECT_THAT(e.error().message, HasSubstr("empty voice frame"));
+  // A length over kMaxVoiceBytes is refused before anything is read.
+  std::vector<std::uint8_t> big = {kWireVersion, 12, 0};
+  BinaryWriter w(big);
+  w.varuint(kMaxVoiceBytes + 1);
+  big.resize(big.size() + kMaxVoiceBytes + 1, 0);
+  auto b = decode(big);
+  ASSERT_FALSE(b.ok());
+  EXPECT_THAT(b.error().message, HasSubstr("voice bytes"));
+  std::vector<std::uint8_t> seat = {kWireVersion, 12, static_cast<std::uint8_t>(kMaxSeats), 1, 7};
+  auto s = decode(seat);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.error().message, HasSubstr("seat 64"));
+}
+
 TEST(WireCodec, MessageNamesFollowTheVariant) {
   const char* expected[] = {"hello",           "welcome",  "ready", "refuse", "input", "turn bundle",
-                            "checksum report", "snapshot", "end",   "ping",   "pong"};
+                            "checksum report", "snapshot", "end",   "ping",   "pong",  "voice"};
   const auto all = one_of_each();
   ASSERT_EQ(all.size(), std::variant_size_v<Message>);
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -256,7 +287,7 @@ TEST(WireCodec, RefuseOfAnotherVersionStillDecodes) {
 
 TEST(WireCodec, RefusesAnUnknownType) {
   EXPECT_EQ(decode_error({1, 0}), "net message: unknown type 0");
-  EXPECT_EQ(decode_error({1, 12}), "net message: unknown type 12");
+  EXPECT_EQ(decode_error({1, 13}), "net message: unknown type 13");
   EXPECT_EQ(decode_error({1, 255, 0, 0}), "net message: unknown type 255");
 }
 
