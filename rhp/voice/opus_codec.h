@@ -16,6 +16,9 @@ struct OpusDecoder;
 
 namespace rhp::voice {
 
+// Measured with Debian's libopus 1.3.1: at 16 kbps SILK sends no in-band FEC
+// at all (LBRR needs about 18.4 kbps at 10 % expected loss), so inband_fec
+// only pays off from about 20 kbps (tests/rhp/voice/opus_codec_test.cpp).
 struct EncoderSettings {
   int bitrate_bps = 16000;
   int expected_loss_percent = 10;  // makes SILK spend bits on FEC (LBRR) for the previous frame
