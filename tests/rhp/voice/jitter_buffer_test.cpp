@@ -176,7 +176,9 @@ TEST(JitterBuffer, HundredMsJitterStaysInsideTheIs191Window) {
   sc.delay_ms = 80;
   sc.jitter_ms = 100;
   sc.seed = 42;
-  const Outcome o = run(sc);
+  JitterConfig config;
+  config.window = 1000;  // every played frame of the 12 talkspurts, the first one included
+  const Outcome o = run(sc, config);
   const double p05 = percentile(o.offsets, 0.05);
   const double p95 = percentile(o.offsets, 0.95);
   std::printf(
@@ -187,7 +189,7 @@ TEST(JitterBuffer, HundredMsJitterStaysInsideTheIs191Window) {
       o.stats.offset_samples, o.stats.voice_delay_ms, o.stats.lateness_p95_ms,
       static_cast<unsigned long long>(o.stats.played), static_cast<unsigned long long>(o.stats.concealed),
       static_cast<unsigned long long>(o.stats.late));
-  EXPECT_EQ(o.stats.offset_samples, 200u);
+  EXPECT_EQ(o.stats.offset_samples, o.stats.played);
   EXPECT_DOUBLE_EQ(o.stats.offset_p95_ms, p95);
   EXPECT_LE(p95, 45.0);
   EXPECT_GE(p05, -15.0);
