@@ -87,6 +87,13 @@ void JitterBuffer::push(const VoicePacket& p, double presented_tick) {
   }
   const double spoken = p.spoken_at();
   const double frame_ticks = kFrameMs / config_.tick_ms;
+  // A frame spoken further ahead than the buffer spans could never be held
+  // until its turn: a bad tick (a broken or hostile sender). Kept, such frames
+  // would sit in slots the real ones need (the oldest are evicted first).
+  if (spoken - presented_tick > static_cast<double>(slots_.size()) * frame_ticks) {
+    ++counts_.refused;
+    return;
+  }
   if (Slot* held = find(p.sequence); held != nullptr) {
     ++counts_.duplicate;
     return;
@@ -145,6 +152,15 @@ bool JitterBuffer::try_start(double presented_tick) {
       release(s);
       ++counts_.skipped;
     }
+  }
+  // Later than the buffer spans (a frame held up for seconds): too late to
+  // be played with its motion, or to be saved by delaying the motion.
+  const double span = static_cast<double>(slots_.size()) * kFrameMs / config_.tick_ms;
+  if (presented_tick - (start->spoken_at + delay_ticks) > span) {
+    advance_past(start->sequence, start->spoken_at);
+    release(*start);
+    ++counts_.late;
+    return false;
   }
   advance_past(static_cast<std::uint16_t>(start->sequence - 1),
                start->spoken_at - kFrameMs / config_.tick_ms);

@@ -56,8 +56,11 @@ class JitterBuffer {
 
   // A packet arrived while the avatars are shown at `presented_tick`.
   // Duplicates, packets whose slot has already been played (late) and, when
-  // full, the oldest held frame are counted and dropped. The payload is not
-  // decoded here; a bad one is refused when its turn comes.
+  // full, the oldest held frame are counted and dropped; a packet spoken
+  // further ahead of `presented_tick` than the buffer spans (capacity frames)
+  // is refused. The payload is not decoded here; a bad one is refused when
+  // its turn comes. A frame that would start a talkspurt more than the
+  // buffer's span behind its aligned time is dropped as late.
   void push(const VoicePacket& p, double presented_tick);
 
   // The next 20 ms of this speaker, written to `out` (kFrameSamples; RHP_ASSERT).

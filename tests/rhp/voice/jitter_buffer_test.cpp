@@ -304,16 +304,18 @@ TEST(JitterBuffer, OverflowDropsTheOldestAndCountsIt) {
   c.capacity = 8;
   JitterBuffer jb = make_buffer(c);
   const double frame = 20.0 / kTickMs;
-  for (int k = 0; k < 20; ++k)
-    jb.push(packet_at(static_cast<std::uint16_t>(k), 100.0 + k * frame, k == 0), 0.0);
+  // Frames arrive as they are spoken but nobody pulls (a stalled output).
+  for (int k = 0; k < 20; ++k) {
+    jb.push(packet_at(static_cast<std::uint16_t>(k), 100.0 + k * frame, k == 0), 100.0 + k * frame);
+  }
   EXPECT_EQ(jb.stats().dropped_full, 12u);
-  // An older frame than all those held is the one dropped.
-  jb.push(packet_at(3, 100.0 + 3 * frame), 0.0);
+  // A frame older than all those held is the one dropped.
+  jb.push(packet_at(3, 100.0 + 3 * frame), 100.0 + 20 * frame);
   EXPECT_EQ(jb.stats().dropped_full, 13u);
-  // The 8 newest (12..19) are what plays.
+  // The 8 newest (12..19) are what plays once the output runs again.
   std::vector<Sample> out(kFrameSamples);
   int voice = 0;
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 30; ++i) {
     if (jb.pull(100.0 + 12 * frame + i * frame, out) == FrameKind::voice) ++voice;
   }
   EXPECT_EQ(voice, 8);
@@ -389,6 +391,41 @@ TEST(JitterBuffer, VoiceFallingBehindIsReAlignedBySkipping) {
   std::vector<double> offsets;
   jb.played_offsets(offsets);
   EXPECT_NEAR(offsets.back(), jb.voice_delay_ms(), 10.2);
+}
+
+TEST(JitterBuffer, SequenceWrapsInsideATalkspurt) {
+  JitterBuffer jb = make_buffer();
+  const double frame = 20.0 / kTickMs;
+  for (int k = 0; k < 12; ++k) {
+    jb.push(packet_at(static_cast<std::uint16_t>(65530 + k), 10.0 + k * frame, k == 0), 0.0);
+  }
+  std::vector<Sample> out(kFrameSamples);
+  int voice = 0;
+  for (int i = 0; i < 20; ++i) {
+    if (jb.pull(10.0 + i * frame, out) == FrameKind::voice) ++voice;
+  }
+  EXPECT_EQ(voice, 12);
+  EXPECT_EQ(jb.stats().concealed, 3u);  // only the fade-out after the last
+  EXPECT_EQ(jb.stats().skipped, 0u);
+}
+
+TEST(JitterBuffer, RefusesFramesSpokenFurtherAheadThanItSpans) {
+  JitterBuffer jb = make_buffer();  // 64 frames = 38.4 ticks
+  jb.push(packet_at(1, 1000.0, true), 10.0);
+  jb.push(packet_at(2, 40.0, true), 10.0);
+  const JitterStats st = jb.stats();
+  EXPECT_EQ(st.refused, 1u);
+  EXPECT_EQ(st.received, 2u);
+}
+
+TEST(JitterBuffer, DropsATalkspurtStartFarBehindItsMotion) {
+  JitterBuffer jb = make_buffer();
+  // Spoken at tick 10, arriving when the avatars are at tick 100 (3 s later).
+  jb.push(packet_at(1, 10.0, true), 100.0);
+  std::vector<Sample> out(kFrameSamples);
+  EXPECT_EQ(jb.pull(100.0, out), FrameKind::silence);
+  EXPECT_EQ(jb.stats().late, 1u);
+  EXPECT_EQ(jb.stats().played, 0u);
 }
 
 TEST(JitterBuffer, CreateRefusesBadConfigs) {
