@@ -31,6 +31,11 @@ struct JitterConfig {
   int conceal_frames = 3;             // missing frames concealed before a talkspurt is treated as over
 };
 
+// `concealed` counts every concealed frame: losses, refused payloads and the
+// conceal_frames of fade-out after each talkspurt (a receiver cannot tell the
+// end of speech from a loss). `fec_recovered` counts those concealed from the
+// next packet's in-band FEC; at 16 kbps libopus 1.3.1 puts none in, and then
+// that decode is PLC (see EncoderSettings).
 struct JitterStats {
   std::uint64_t received = 0, played = 0, concealed = 0, fec_recovered = 0, late = 0, duplicate = 0,
                 dropped_full = 0, refused = 0;
