@@ -1,0 +1,465 @@
+#include "rhp/voice/keyword_spotter.h"
+
+#include <pocketsphinx.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+
+#ifndef RHP_POCKETSPHINX_MODEL
+#define RHP_POCKETSPHINX_MODEL "/usr/share/pocketsphinx/model/en-us"
+#endif
+
+namespace rhp::voice {
+
+namespace {
+
+constexpr double kDecoderFrameS = 0.01;  // PocketSphinx's 100 frames a second
+constexpr const char* kSearch = "rhp";
+constexpr int kSpotterPreRollFrames = 15;  // 300 ms
+
+// One word of a phrase: a literal or (empty) the "{X}" name slot.
+using Pattern = std::vector<std::string>;
+
+// Lower case, letters/digits/apostrophes kept, everything else a word break;
+// "{X}" becomes the empty word, the name slot.
+Pattern normalise(const std::string& text) {
+  Pattern words;
+  std::string cur;
+  auto flush_word = [&] {
+    if (!cur.empty()) words.push_back(std::move(cur));
+    cur.clear();
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char ch = static_cast<unsigned char>(text[i]);
+    if (ch == '{') {
+      const std::size_t close = text.find('}', i);
+      if (close != std::string::npos) {
+        flush_word();
+        words.emplace_back();
+        i = close;
+        continue;
+      }
+    }
+    if (std::isalnum(ch) || ch == '\'') {
+      cur.push_back(static_cast<char>(std::tolower(ch)));
+    } else {
+      flush_word();
+    }
+  }
+  flush_word();
+  return words;
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string s;
+  for (const std::string& w : words) {
+    if (!s.empty()) s += ' ';
+    s += w;
+  }
+  return s;
+}
+
+struct DecoderDeleter {
+  void operator()(ps_decoder_t* ps) const { ps_free(ps); }
+};
+
+}  // namespace
+
+struct KeywordSpotter::Impl {
+  SpotterConfig config;
+  std::unique_ptr<ps_decoder_t, DecoderDeleter> ps;
+  std::vector<Pattern> patterns;                       // per token
+  std::vector<std::vector<std::string>> names;         // the name slot's alternatives
+  std::map<std::string, std::size_t> keyphrase_token;  // keyphrase mode: expanded text → token
+  VoiceActivity vad;
+  // The last frames before the current one, for the onset and the pre-roll.
+  std::vector<Sample> history;
+  std::size_t history_frames = 0;  // capacity in frames
+  std::size_t history_count = 0;   // frames held
+  std::size_t history_next = 0;    // ring write position (frames)
+  std::array<Sample, kFrameSamples> partial{};
+  std::size_t partial_count = 0;
+  std::int64_t frames_fed = 0;  // 20 ms frames seen
+  bool in_utt = false;
+  std::int64_t utt_start_sample = 0;
+  std::int64_t utt_samples = 0;
+
+  explicit Impl(const SpotterConfig& c) : config(c), vad(c.vad) {}
+
+  double now_s() const { return static_cast<double>(frames_fed) * kFrameMs / 1000.0; }
+
+  Status start_utt() {
+    if (ps_start_utt(ps.get()) < 0)
+      return fail("keyword spotter: cannot start an utterance at " + time_text());
+    in_utt = true;
+    utt_samples = 0;
+    return {};
+  }
+
+  std::string time_text() const {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.2f s (frame %lld)", now_s(), static_cast<long long>(frames_fed));
+    return buf;
+  }
+
+  Status feed(std::span<const Sample> frame) {
+    if (ps_process_raw(ps.get(), frame.data(), frame.size(), FALSE, FALSE) < 0)
+      return fail("keyword spotter: the decoder refused audio at " + time_text());
+    utt_samples += static_cast<std::int64_t>(frame.size());
+    return {};
+  }
+
+  // Words of the hypothesis with their decoder frames (fillers and silences dropped).
+  struct HypWord {
+    std::string word;
+    int sf = 0, ef = 0;
+  };
+  std::vector<HypWord> hyp_words(int& first_frame) {
+    std::vector<HypWord> words;
+    first_frame = -1;
+    for (ps_seg_t* seg = ps_seg_iter(ps.get()); seg; seg = ps_seg_next(seg)) {
+      const char* w = ps_seg_word(seg);
+      if (first_frame < 0) {
+        int sf = 0, ef = 0;
+        ps_seg_frames(seg, &sf, &ef);
+        first_frame = sf;
+      }
+      if (!w || w[0] == '<' || w[0] == '[' || w[0] == '+') continue;
+      std::string word(w);
+      if (const auto paren = word.find('('); paren != std::string::npos && paren > 0) word.resize(paren);
+      int sf = 0, ef = 0;
+      ps_seg_frames(seg, &sf, &ef);
+      words.push_back({word, sf, ef});
+    }
+    return words;
+  }
+
+  // Where the longest match of pattern `p` (from its word `pi`) starting at hyp word `at` ends; 0: none.
+  std::size_t match_len(const Pattern& p, std::size_t pi, const std::vector<HypWord>& words,
+                        std::size_t at) const {
+    if (pi == p.size()) return at;  // end position
+    if (p[pi].empty()) {
+      std::size_t best = 0;
+      for (const auto& name : names) {
+        if (at + name.size() > words.size()) continue;
+        bool same = true;
+        for (std::size_t j = 0; j < name.size() && same; ++j) same = words[at + j].word == name[j];
+        if (!same) continue;
+        best = std::max(best, match_len(p, pi + 1, words, at + name.size()));
+      }
+      return best;
+    }
+    if (at >= words.size() || words[at].word != p[pi]) return 0;
+    return match_len(p, pi + 1, words, at + 1);
+  }
+
+  double posterior() {
+    const std::int32_t prob = ps_get_prob(ps.get());
+    if (prob == 0) return 1.0;
+    return std::clamp(logmath_exp(ps_get_logmath(ps.get()), prob), 0.0, 1.0);
+  }
+
+  // Grammar mode: the utterance is over; its words become tokens.
+  Status end_grammar_utt(std::vector<SpottedWord>& out) {
+    if (!in_utt) return {};
+    in_utt = false;
+    if (ps_end_utt(ps.get()) < 0)
+      return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
+    if (static_cast<double>(utt_samples) / kSampleRate < config.min_utterance_s) return {};
+    std::int32_t score = 0;
+    if (!ps_get_hyp(ps.get(), &score)) return {};
+    int first_frame = 0;
+    const std::vector<HypWord> words = hyp_words(first_frame);
+    const double conf = posterior();
+    // PocketSphinx 0.8's grammar search numbers its frames on from the last
+    // utterance (measured); the first segment begins the utterance, so its
+    // start frame is the offset.
+    const int offset = first_frame;
+    const double base = static_cast<double>(utt_start_sample) / kSampleRate;
+    std::size_t at = 0;
+    while (at < words.size()) {
+      std::size_t best_end = 0, best_token = 0;
+      for (std::size_t t = 0; t < patterns.size(); ++t) {
+        const std::size_t end = match_len(patterns[t], 0, words, at);
+        if (end > best_end) {
+          best_end = end;
+          best_token = t;
+        }
+      }
+      if (best_end == 0) {
+        ++at;
+        continue;
+      }
+      SpottedWord sw;
+      sw.token = best_token;
+      sw.start_s = base + (words[at].sf - offset) * kDecoderFrameS;
+      sw.end_s = base + (words[best_end - 1].ef + 1 - offset) * kDecoderFrameS;
+      sw.decided_s = now_s();
+      sw.confidence = conf;
+      out.push_back(sw);
+      at = best_end;
+    }
+    return {};
+  }
+
+  // Keyphrase mode: after each frame, a detection ends the utterance and begins the next.
+  Status check_keyphrase(std::vector<SpottedWord>& out) {
+    std::int32_t score = 0;
+    const char* hyp = ps_get_hyp(ps.get(), &score);
+    if (!hyp || !*hyp) return {};
+    const double base = static_cast<double>(utt_start_sample) / kSampleRate;
+    for (ps_seg_t* seg = ps_seg_iter(ps.get()); seg; seg = ps_seg_next(seg)) {
+      const char* w = ps_seg_word(seg);
+      if (!w) continue;
+      const auto it = keyphrase_token.find(w);
+      if (it == keyphrase_token.end()) continue;
+      int sf = 0, ef = 0;
+      ps_seg_frames(seg, &sf, &ef);
+      std::int32_t ascr = 0, lscr = 0, lback = 0;
+      const std::int32_t prob = ps_seg_prob(seg, &ascr, &lscr, &lback);
+      SpottedWord sw;
+      sw.token = it->second;
+      sw.start_s = base + sf * kDecoderFrameS;
+      sw.end_s = base + (ef + 1) * kDecoderFrameS;
+      sw.decided_s = now_s();
+      sw.confidence = std::clamp(logmath_exp(ps_get_logmath(ps.get()), prob), 0.0, 1.0);
+      out.push_back(sw);
+    }
+    // Restart so the same detection is not reported again.
+    in_utt = false;
+    if (ps_end_utt(ps.get()) < 0)
+      return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
+    utt_start_sample = frames_fed * static_cast<std::int64_t>(kFrameSamples);
+    return start_utt();
+  }
+
+  void remember(std::span<const Sample> frame) {
+    if (history_frames == 0) return;
+    std::copy(frame.begin(), frame.end(),
+              history.begin() + static_cast<std::ptrdiff_t>(history_next * kFrameSamples));
+    history_next = (history_next + 1) % history_frames;
+    history_count = std::min(history_count + 1, history_frames);
+  }
+
+  Status on_frame(std::span<const Sample> frame, std::vector<SpottedWord>& out) {
+    const bool was = vad.speaking();
+    const bool now = vad.update(frame);
+    Status st;
+    if (vad.just_started()) {
+      // The loud run that made the onset and the pre-roll before it are part of the word.
+      utt_start_sample =
+          (frames_fed - static_cast<std::int64_t>(history_count)) * static_cast<std::int64_t>(kFrameSamples);
+      st = start_utt();
+      for (std::size_t k = 0; st.ok() && k < history_count; ++k) {
+        const std::size_t slot = (history_next + history_frames - history_count + k) % history_frames;
+        st = feed({history.data() + slot * kFrameSamples, kFrameSamples});
+      }
+      if (st.ok()) st = feed(frame);
+    } else if (now && in_utt) {
+      st = feed(frame);
+    } else if (was && !now && config.mode == SpotterMode::grammar) {
+      ++frames_fed;
+      remember(frame);
+      return end_grammar_utt(out);
+    } else if (was && !now && in_utt) {
+      in_utt = false;
+      if (ps_end_utt(ps.get()) < 0)
+        st = fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
+    }
+    ++frames_fed;
+    remember(frame);
+    if (!st.ok()) return st;
+    if (in_utt && config.mode == SpotterMode::keyphrase) return check_keyphrase(out);
+    if (in_utt && static_cast<double>(utt_samples) / kSampleRate > kMaxUtteranceSeconds) {
+      RHP_ASSERT(config.mode == SpotterMode::grammar, "only grammar utterances grow");
+      if (Status e = end_grammar_utt(out); !e.ok()) return e;
+      utt_start_sample = frames_fed * static_cast<std::int64_t>(kFrameSamples);
+      return start_utt();
+    }
+    return {};
+  }
+};
+
+KeywordSpotter::KeywordSpotter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+KeywordSpotter::KeywordSpotter(KeywordSpotter&&) noexcept = default;
+KeywordSpotter& KeywordSpotter::operator=(KeywordSpotter&&) noexcept = default;
+KeywordSpotter::~KeywordSpotter() = default;
+
+double KeywordSpotter::time_s() const { return impl_->now_s(); }
+
+Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phrases,
+                                                std::span<const std::string> names, const SpotterConfig& c) {
+  if (phrases.empty()) return fail("keyword spotter: no phrases to spot");
+  if (phrases.size() > kMaxPhrases)
+    return fail("keyword spotter: " + std::to_string(phrases.size()) + " phrases; at most " +
+                std::to_string(kMaxPhrases));
+  if (names.size() > kMaxNames)
+    return fail("keyword spotter: " + std::to_string(names.size()) + " names; at most " +
+                std::to_string(kMaxNames));
+  const std::string dir = c.model_dir.empty() ? std::string(RHP_POCKETSPHINX_MODEL) : c.model_dir;
+  const std::string hmm = dir + "/en-us";
+  const std::string dict = dir + "/cmudict-en-us.dict";
+  for (const std::string& path : {hmm + "/mdef", dict}) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+      return fail("keyword spotter: pocketsphinx-en-us not installed? no " + path);
+  }
+  auto impl = std::make_unique<Impl>(c);
+  // PocketSphinx logs every step on stderr; -logfn sends it nowhere. Its own
+  // silence removal is off: the VAD cuts utterances, and removed frames would
+  // shift the word times. Dither: digital silence (synthesised speech, muted
+  // microphones) has log(0) energies that wreck the live CMN — measured: without
+  // it every utterance after the first decodes as "a a a".
+  cmd_ln_t* config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(),
+                                 "-logfn", "/dev/null", "-dither", "yes", nullptr);
+  if (!config) return fail("keyword spotter: PocketSphinx refused its configuration (model " + dir + ")");
+  impl->ps.reset(ps_init(config));
+  // ps_init takes the configuration over (pocketsphinx.h: retain it to keep it): not freed here.
+  if (!impl->ps) return fail("keyword spotter: PocketSphinx cannot load the model in " + dir);
+  ps_decoder_t* ps = impl->ps.get();
+
+  auto in_dict = [ps](const std::string& w) {
+    char* pron = ps_lookup_word(ps, w.c_str());
+    if (!pron) return false;
+    std::free(pron);
+    return true;
+  };
+  bool any_slot = false;
+  for (const std::string& text : phrases) {
+    Pattern p = normalise(text);
+    if (p.empty()) return fail("keyword spotter: phrase \"" + text + "\" has no words");
+    if (p.size() > kMaxPhraseWords)
+      return fail("keyword spotter: phrase \"" + text + "\" has " + std::to_string(p.size()) +
+                  " words; at most " + std::to_string(kMaxPhraseWords));
+    for (const std::string& w : p) {
+      if (w.empty()) {
+        any_slot = true;
+        continue;
+      }
+      if (!in_dict(w))
+        return fail("keyword spotter: phrase \"" + text + "\": \"" + w + "\" is not in the dictionary " +
+                    dict);
+    }
+    impl->patterns.push_back(std::move(p));
+  }
+  for (const std::string& text : names) {
+    Pattern n = normalise(text);
+    if (n.empty()) return fail("keyword spotter: name \"" + text + "\" has no words");
+    if (n.size() > kMaxPhraseWords) return fail("keyword spotter: name \"" + text + "\" is too long");
+    for (const std::string& w : n) {
+      if (w.empty()) return fail("keyword spotter: name \"" + text + "\" holds a placeholder");
+      if (!in_dict(w))
+        return fail("keyword spotter: name \"" + text + "\": \"" + w + "\" is not in the dictionary " + dict);
+    }
+    impl->names.push_back(std::move(n));
+  }
+  if (any_slot && impl->names.empty())
+    return fail("keyword spotter: a phrase has a {X} placeholder but no names were given");
+
+  if (c.mode == SpotterMode::grammar) {
+    // One phrase per utterance. "One or more" was measured far worse (4/12 vs
+    // 11/12 on espeak-ng letters): the schwa of "a" (AH) gets inserted
+    // everywhere. So two words need a pause longer than the VAD's hangover.
+    std::string g = "#JSGF V1.0;\ngrammar rhp;\n";
+    if (!impl->names.empty()) {
+      g += "<name> = ";
+      for (std::size_t i = 0; i < impl->names.size(); ++i) g += (i ? " | " : "") + join(impl->names[i]);
+      g += ";\n";
+    }
+    for (std::size_t t = 0; t < impl->patterns.size(); ++t) {
+      std::string body;
+      for (const std::string& w : impl->patterns[t])
+        body += (body.empty() ? "" : " ") + (w.empty() ? std::string("<name>") : w);
+      g += "<t" + std::to_string(t) + "> = " + body + ";\n";
+    }
+    g += "public <utt> = (";
+    for (std::size_t t = 0; t < impl->patterns.size(); ++t)
+      g += (t ? " | " : " ") + ("<t" + std::to_string(t) + ">");
+    g += " );\n";
+    if (ps_set_jsgf_string(ps, kSearch, g.c_str()) < 0)
+      return fail("keyword spotter: PocketSphinx refused the phrases' grammar");
+  } else {
+    // Every phrase with every name filled in, one keyphrase line each.
+    std::string lines;
+    for (std::size_t t = 0; t < impl->patterns.size(); ++t) {
+      std::vector<std::string> texts{""};
+      for (const std::string& w : impl->patterns[t]) {
+        std::vector<std::string> next;
+        for (const std::string& prefix : texts) {
+          if (!w.empty()) {
+            next.push_back(prefix.empty() ? w : prefix + " " + w);
+          } else {
+            for (const auto& n : impl->names)
+              next.push_back(prefix.empty() ? join(n) : prefix + " " + join(n));
+          }
+        }
+        texts = std::move(next);
+        if (texts.size() > kMaxPhrases * kMaxNames)
+          return fail("keyword spotter: too many phrase/name combinations");
+      }
+      for (const std::string& s : texts) {
+        if (impl->keyphrase_token.emplace(s, t).second) {
+          char thr[32];
+          std::snprintf(thr, sizeof thr, "%g", c.kws_threshold);
+          lines += s + " /" + thr + "/\n";
+        }
+      }
+    }
+    // PocketSphinx 0.8 reads several keyphrases only from a file.
+    char path[] = "/tmp/rhp_kws_XXXXXX";
+    const int fd = mkstemp(path);
+    if (fd < 0) return fail("keyword spotter: cannot write the keyphrase list to /tmp");
+    const bool written = write(fd, lines.data(), lines.size()) == static_cast<ssize_t>(lines.size());
+    close(fd);
+    const int rc = written ? ps_set_kws(ps, kSearch, path) : -1;
+    std::remove(path);
+    if (rc < 0) return fail("keyword spotter: PocketSphinx refused the keyphrase list");
+  }
+  if (ps_set_search(ps, kSearch) < 0)
+    return fail("keyword spotter: PocketSphinx cannot switch to the phrases");
+  // The recogniser wants more lead-in than the sender: word-initial fricatives
+  // ("s" of "C") are quiet, and the acoustic model expects silence before a word.
+  impl->history_frames =
+      static_cast<std::size_t>(c.vad.onset_frames + std::max(c.vad.pre_roll_frames, kSpotterPreRollFrames));
+  impl->history.assign(impl->history_frames * kFrameSamples, 0);
+  return KeywordSpotter(std::move(impl));
+}
+
+Status KeywordSpotter::process(std::span<const Sample> samples, std::vector<SpottedWord>& out) {
+  Impl& m = *impl_;
+  while (!samples.empty()) {
+    const std::size_t n = std::min(samples.size(), kFrameSamples - m.partial_count);
+    std::copy_n(samples.begin(), n, m.partial.begin() + static_cast<std::ptrdiff_t>(m.partial_count));
+    m.partial_count += n;
+    samples = samples.subspan(n);
+    if (m.partial_count == kFrameSamples) {
+      m.partial_count = 0;
+      if (Status st = m.on_frame(m.partial, out); !st.ok()) return st;
+    }
+  }
+  return {};
+}
+
+Status KeywordSpotter::flush(std::vector<SpottedWord>& out) {
+  Impl& m = *impl_;
+  if (m.partial_count > 0) {
+    std::fill(m.partial.begin() + static_cast<std::ptrdiff_t>(m.partial_count), m.partial.end(), Sample{0});
+    m.partial_count = 0;
+    if (Status st = m.on_frame(m.partial, out); !st.ok()) return st;
+  }
+  if (!m.in_utt) return {};
+  if (m.config.mode == SpotterMode::grammar) return m.end_grammar_utt(out);
+  m.in_utt = false;
+  if (ps_end_utt(m.ps.get()) < 0)
+    return fail("keyword spotter: the decoder failed to end the utterance at " + m.time_text());
+  return {};
+}
+
+}  // namespace rhp::voice

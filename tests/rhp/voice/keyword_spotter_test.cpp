@@ -1,0 +1,194 @@
+#include "rhp/voice/keyword_spotter.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tests/rhp/voice/speech_fixture.h"
+
+namespace rhp::voice {
+namespace {
+
+using testing::append;
+using ::testing::HasSubstr;
+using testing::noise;
+using testing::silence;
+using testing::speak;
+
+const std::vector<std::string> kPointing = {"A", "B", "C"};
+const std::vector<std::string> kFreePlay = {"hello", "yes", "no"};
+const std::vector<std::string> kVoices = {"en-us", "en", "en+f3", "en+m3"};
+const std::vector<int> kSpeeds = {130, 170};
+
+KeywordSpotter make(const std::vector<std::string>& phrases, const std::vector<std::string>& names = {},
+                    SpotterMode mode = SpotterMode::grammar) {
+  SpotterConfig c;
+  c.mode = mode;
+  auto s = KeywordSpotter::create(phrases, names, c);
+  EXPECT_TRUE(s.ok()) << s.error().message;
+  return std::move(s).value();
+}
+
+std::vector<SpottedWord> spot(KeywordSpotter& s, const std::vector<Sample>& audio) {
+  std::vector<SpottedWord> out;
+  const Status st = s.process(audio, out);
+  EXPECT_TRUE(st.ok()) << st.error().message;
+  const Status fl = s.flush(out);
+  EXPECT_TRUE(fl.ok()) << fl.error().message;
+  return out;
+}
+
+struct Score {
+  int right = 0, total = 0;
+  std::vector<double> delays;
+};
+
+// Each word of `vocabulary` alone, with silence around, fed to `s` (one
+// stream per vocabulary, as a site has one spotter per participant for the
+// whole game: PocketSphinx's live CMN adapts over its first utterances). A
+// word counts as right when exactly its token is spotted in its slot.
+Score score(KeywordSpotter& s, const std::vector<std::string>& vocabulary, const std::string& voice,
+            int speed) {
+  Score sc;
+  for (std::size_t t = 0; t < vocabulary.size(); ++t) {
+    std::vector<Sample> audio = silence(0.3);
+    append(audio, speak(vocabulary[t], voice, speed));
+    append(audio, silence(0.8));
+    std::vector<SpottedWord> out;
+    EXPECT_TRUE(s.process(audio, out).ok());
+    ++sc.total;
+    if (out.size() == 1 && out[0].token == t) {
+      ++sc.right;
+      sc.delays.push_back(out[0].decided_s - out[0].end_s);
+    }
+  }
+  return sc;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+// Accuracy per voice and speed over both vocabularies; prints the figures.
+double accuracy(SpotterMode mode, const char* mode_name) {
+  int right = 0, total = 0;
+  std::vector<double> delays;
+  KeywordSpotter pointing = make(kPointing, {}, mode);
+  KeywordSpotter free_play = make(kFreePlay, {}, mode);
+  for (const std::string& voice : kVoices) {
+    for (int speed : kSpeeds) {
+      Score a = score(pointing, kPointing, voice, speed);
+      Score b = score(free_play, kFreePlay, voice, speed);
+      std::printf("[%s] %-6s %d wpm: %d/%d\n", mode_name, voice.c_str(), speed, a.right + b.right,
+                  a.total + b.total);
+      right += a.right + b.right;
+      total += a.total + b.total;
+      delays.insert(delays.end(), a.delays.begin(), a.delays.end());
+      delays.insert(delays.end(), b.delays.begin(), b.delays.end());
+    }
+  }
+  std::printf("[%s] overall %d/%d = %.1f %%; delay decided-end median %.3f s, p95 %.3f s\n", mode_name, right,
+              total, 100.0 * right / total, percentile(delays, 0.5), percentile(delays, 0.95));
+  return static_cast<double>(right) / total;
+}
+
+TEST(KeywordSpotter, SpotsTheGamesWordsAcrossVoicesAndSpeeds) {
+  EXPECT_GE(accuracy(SpotterMode::grammar, "grammar"), 0.9);
+}
+
+// The other mode, for the figures only (run with --gtest_also_run_disabled_tests).
+TEST(KeywordSpotter, DISABLED_KeyphraseModeFigures) {
+  EXPECT_GE(accuracy(SpotterMode::keyphrase, "keyphrase"), 0.0);
+}
+
+TEST(KeywordSpotter, NothingInSilenceOrNoise) {
+  KeywordSpotter s = make(kPointing);
+  std::vector<Sample> audio = silence(1.0);
+  append(audio, noise(1.0, -60.0, 3));
+  append(audio, noise(1.0, -40.0, 4));
+  EXPECT_TRUE(spot(s, audio).empty());
+}
+
+TEST(KeywordSpotter, ASequenceWithPausesGivesTheTokensInOrder) {
+  KeywordSpotter s = make(kPointing);
+  std::vector<Sample> audio = silence(0.5);
+  std::vector<double> ends;
+  for (const char* w : {"A", "B", "C"}) {
+    append(audio, speak(w));
+    ends.push_back(static_cast<double>(audio.size()) / kSampleRate);
+    append(audio, silence(1.0));
+  }
+  const std::vector<SpottedWord> out = spot(s, audio);
+  ASSERT_EQ(out.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(out[i].token, i);
+    EXPECT_LT(out[i].start_s, out[i].end_s);
+    EXPECT_NEAR(out[i].end_s, ends[i], 0.3);
+    EXPECT_GE(out[i].decided_s, out[i].end_s);
+  }
+}
+
+TEST(KeywordSpotter, ALessonLineWithANameGivesItsToken) {
+  const std::vector<std::string> lines = {"This is {B}.", "He is my friend.", "Excuse me, {B}.",
+                                          "Nice to meet you!"};
+  KeywordSpotter s = make(lines, {"Mr. Blue", "Mr. Green", "Mr. White", "Green"});
+  std::vector<Sample> audio = silence(0.3);
+  append(audio, speak("Excuse me, Green."));
+  append(audio, silence(1.0));
+  const std::vector<SpottedWord> out = spot(s, audio);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].token, 2U);
+}
+
+TEST(KeywordSpotter, RefusesAWordNotInTheDictionary) {
+  const std::vector<std::string> lines = {"Say zzyzxqk now"};
+  auto s = KeywordSpotter::create(lines);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.error().message,
+              HasSubstr("phrase \"Say zzyzxqk now\": \"zzyzxqk\" is not in the dictionary"));
+  const std::vector<std::string> names = {"Mr. Qqxv"};
+  const std::vector<std::string> ok_lines = {"This is {B}."};
+  auto n = KeywordSpotter::create(ok_lines, names);
+  ASSERT_FALSE(n.ok());
+  EXPECT_THAT(n.error().message, HasSubstr("name \"Mr. Qqxv\": \"qqxv\" is not in the dictionary"));
+}
+
+TEST(KeywordSpotter, RefusesAMissingModel) {
+  SpotterConfig c;
+  c.model_dir = "/nonexistent/model";
+  auto s = KeywordSpotter::create(kPointing, {}, c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.error().message,
+              HasSubstr("pocketsphinx-en-us not installed? no /nonexistent/model/en-us/mdef"));
+}
+
+TEST(KeywordSpotter, RefusesAPlaceholderWithoutNamesAndEmptyPhrases) {
+  const std::vector<std::string> slot = {"This is {B}."};
+  auto a = KeywordSpotter::create(slot);
+  ASSERT_FALSE(a.ok());
+  EXPECT_THAT(a.error().message, HasSubstr("placeholder but no names"));
+  const std::vector<std::string> empty = {"A", "?!"};
+  auto b = KeywordSpotter::create(empty);
+  ASSERT_FALSE(b.ok());
+  EXPECT_THAT(b.error().message, HasSubstr("phrase \"?!\" has no words"));
+}
+
+TEST(KeywordSpotter, GarbageAudioIsNoErrorAndOddChunkSizesWork) {
+  KeywordSpotter s = make(kPointing);
+  std::vector<Sample> audio = noise(2.0, -3.0, 9);  // near full-scale noise, clipped
+  std::vector<SpottedWord> out;
+  for (std::size_t at = 0; at < audio.size(); at += 777)
+    ASSERT_TRUE(
+        s.process(std::span(audio).subspan(at, std::min<std::size_t>(777, audio.size() - at)), out).ok());
+  ASSERT_TRUE(s.flush(out).ok());
+  EXPECT_NEAR(s.time_s(), 2.0, 0.021);
+}
+
+}  // namespace
+}  // namespace rhp::voice
