@@ -23,6 +23,17 @@ namespace {
 constexpr double kDecoderFrameS = 0.01;  // PocketSphinx's 100 frames a second
 constexpr const char* kSearch = "rhp";
 constexpr int kSpotterPreRollFrames = 15;  // 300 ms
+// Every phrase has a vowel: an utterance with fewer voiced frames (loud, with
+// a zero-crossing rate below that of hiss) than this is noise, not decoded
+// into a word (measured: 1 s of white noise at -40 dBFS otherwise gives "c").
+constexpr int kMinVoicedFrames = 4;
+constexpr double kMaxVoicedCrossings = 0.25;  // zero crossings per sample
+
+double zero_crossing_rate(std::span<const Sample> frame) {
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < frame.size(); ++i) n += (frame[i - 1] < 0) != (frame[i] < 0) ? 1 : 0;
+  return static_cast<double>(n) / static_cast<double>(frame.size());
+}
 
 // One word of a phrase: a literal or (empty) the "{X}" name slot.
 using Pattern = std::vector<std::string>;
@@ -88,8 +99,12 @@ struct KeywordSpotter::Impl {
   std::size_t partial_count = 0;
   std::int64_t frames_fed = 0;  // 20 ms frames seen
   bool in_utt = false;
+  // The current utterance's audio (grammar mode), for the warm-up's second decode.
+  std::vector<Sample> utt_audio;
+  bool warmed_up = false;
   std::int64_t utt_start_sample = 0;
   std::int64_t utt_samples = 0;
+  int utt_voiced_frames = 0;
 
   explicit Impl(const SpotterConfig& c) : config(c), vad(c.vad) {}
 
@@ -100,6 +115,7 @@ struct KeywordSpotter::Impl {
       return fail("keyword spotter: cannot start an utterance at " + time_text());
     in_utt = true;
     utt_samples = 0;
+    utt_voiced_frames = 0;
     return {};
   }
 
@@ -113,6 +129,10 @@ struct KeywordSpotter::Impl {
     if (ps_process_raw(ps.get(), frame.data(), frame.size(), FALSE, FALSE) < 0)
       return fail("keyword spotter: the decoder refused audio at " + time_text());
     utt_samples += static_cast<std::int64_t>(frame.size());
+    if (level_dbfs(frame) > vad.threshold_dbfs() && zero_crossing_rate(frame) < kMaxVoicedCrossings)
+      ++utt_voiced_frames;
+    if (!warmed_up && utt_audio.size() + frame.size() <= utt_audio.capacity())
+      utt_audio.insert(utt_audio.end(), frame.begin(), frame.end());
     return {};
   }
 
@@ -121,15 +141,15 @@ struct KeywordSpotter::Impl {
     std::string word;
     int sf = 0, ef = 0;
   };
-  std::vector<HypWord> hyp_words(int& first_frame) {
+  std::vector<HypWord> hyp_words(int& last_frame) {
     std::vector<HypWord> words;
-    first_frame = -1;
+    last_frame = 0;
     for (ps_seg_t* seg = ps_seg_iter(ps.get()); seg; seg = ps_seg_next(seg)) {
       const char* w = ps_seg_word(seg);
-      if (first_frame < 0) {
+      {
         int sf = 0, ef = 0;
         ps_seg_frames(seg, &sf, &ef);
-        first_frame = sf;
+        last_frame = ef;
       }
       if (!w || w[0] == '<' || w[0] == '[' || w[0] == '+') continue;
       std::string word(w);
@@ -173,15 +193,26 @@ struct KeywordSpotter::Impl {
     if (ps_end_utt(ps.get()) < 0)
       return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     if (static_cast<double>(utt_samples) / kSampleRate < config.min_utterance_s) return {};
+    if (utt_voiced_frames < kMinVoicedFrames) return {};
+    if (!warmed_up) {
+      warmed_up = true;
+      if (config.warm_up_first_utterance) {
+        if (ps_start_utt(ps.get()) < 0 ||
+            ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, FALSE) < 0 ||
+            ps_end_utt(ps.get()) < 0)
+          return fail("keyword spotter: the decoder failed on the first utterance again at " + time_text());
+      }
+      utt_audio = {};  // only the first utterance is kept
+    }
     std::int32_t score = 0;
     if (!ps_get_hyp(ps.get(), &score)) return {};
-    int first_frame = 0;
-    const std::vector<HypWord> words = hyp_words(first_frame);
+    int last_frame = 0;
+    const std::vector<HypWord> words = hyp_words(last_frame);
     const double conf = posterior();
     // PocketSphinx 0.8's grammar search numbers its frames on from the last
-    // utterance (measured); the first segment begins the utterance, so its
-    // start frame is the offset.
-    const int offset = first_frame;
+    // utterance (measured); the last segment ends on the utterance's last
+    // frame, which gives the offset.
+    const int offset = last_frame - (ps_get_n_frames(ps.get()) - 1);
     const double base = static_cast<double>(utt_start_sample) / kSampleRate;
     std::size_t at = 0;
     while (at < words.size()) {
@@ -382,6 +413,12 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
     g += "public <utt> = (";
     for (std::size_t t = 0; t < impl->patterns.size(); ++t)
       g += (t ? " | " : " ") + ("<t" + std::to_string(t) + ">");
+    for (const std::string& w : c.garbage_words) {
+      bool in_phrases = false;
+      for (const Pattern& p : impl->patterns)
+        in_phrases = in_phrases || std::find(p.begin(), p.end(), w) != p.end();
+      if (!in_phrases && in_dict(w)) g += " | " + w;
+    }
     g += " );\n";
     if (ps_set_jsgf_string(ps, kSearch, g.c_str()) < 0)
       return fail("keyword spotter: PocketSphinx refused the phrases' grammar");
@@ -429,6 +466,9 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
   impl->history_frames =
       static_cast<std::size_t>(c.vad.onset_frames + std::max(c.vad.pre_roll_frames, kSpotterPreRollFrames));
   impl->history.assign(impl->history_frames * kFrameSamples, 0);
+  if (c.mode == SpotterMode::grammar && c.warm_up_first_utterance)
+    impl->utt_audio.reserve(static_cast<std::size_t>(kMaxUtteranceSeconds * kSampleRate) +
+                            impl->history_frames * kFrameSamples + kFrameSamples);
   return KeywordSpotter(std::move(impl));
 }
 

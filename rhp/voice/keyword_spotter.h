@@ -44,6 +44,15 @@ struct SpotterConfig {
   double kws_threshold = 1e-20;
   // Grammar mode: utterances shorter than this are not decoded (a cough, a click).
   double min_utterance_s = 0.12;
+  // Grammar mode: words the grammar offers besides the phrases, so that noise,
+  // a cough or a hesitation decodes as one of them rather than being forced
+  // onto the nearest phrase (measured: without them 3 s of noise gave a
+  // spurious "b"). Words of the phrases themselves are left out.
+  std::vector<std::string> garbage_words = {"shh", "hmm"};
+  // Grammar mode: the first utterance of a stream is decoded a second time,
+  // after PocketSphinx's live CMN has adapted to it (measured: a cold decoder
+  // hears espeak-ng's first "A" as "b").
+  bool warm_up_first_utterance = true;
   VadConfig vad = {};
 };
 

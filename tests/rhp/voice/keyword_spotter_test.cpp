@@ -120,8 +120,9 @@ TEST(KeywordSpotter, ASequenceWithPausesGivesTheTokensInOrder) {
   std::vector<Sample> audio = silence(0.5);
   std::vector<double> ends;
   for (const char* w : {"A", "B", "C"}) {
-    append(audio, speak(w));
-    ends.push_back(static_cast<double>(audio.size()) / kSampleRate);
+    const std::vector<Sample> word = speak(w);
+    ends.push_back(static_cast<double>(audio.size() + testing::speech_end(word)) / kSampleRate);
+    append(audio, word);
     append(audio, silence(1.0));
   }
   const std::vector<SpottedWord> out = spot(s, audio);
@@ -129,7 +130,9 @@ TEST(KeywordSpotter, ASequenceWithPausesGivesTheTokensInOrder) {
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(out[i].token, i);
     EXPECT_LT(out[i].start_s, out[i].end_s);
-    EXPECT_NEAR(out[i].end_s, ends[i], 0.3);
+    // The decoder ends a word before its quiet vowel tail (measured ~0.2 s before
+    // the last frame above -50 dBFS).
+    EXPECT_NEAR(out[i].end_s, ends[i], 0.25);
     EXPECT_GE(out[i].decided_s, out[i].end_s);
   }
 }

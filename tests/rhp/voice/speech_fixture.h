@@ -119,6 +119,15 @@ inline std::vector<Sample> speak(const std::string& text, const std::string& voi
   return resample(w.samples, w.rate, kSampleRate);
 }
 
+// Samples up to the end of the last 20 ms frame above -50 dBFS (espeak-ng
+// leaves a tail of silence after the words).
+inline std::size_t speech_end(const std::vector<Sample>& s) {
+  std::size_t end = 0;
+  for (std::size_t at = 0; at + kFrameSamples <= s.size(); at += kFrameSamples)
+    if (level_dbfs({s.data() + at, kFrameSamples}) > -50.0) end = at + kFrameSamples;
+  return end;
+}
+
 inline std::vector<Sample> silence(double seconds) {
   return std::vector<Sample>(static_cast<std::size_t>(seconds * kSampleRate), 0);
 }
