@@ -31,6 +31,8 @@ Expected<std::vector<Sample>> read_open(SNDFILE* file, const SF_INFO& info, cons
                 " s long; at most " + std::to_string(static_cast<int>(kMaxWavSeconds)) + " s");
   // Float files are clipped rather than wrapped when they exceed full scale.
   sf_command(file, SFC_SET_CLIPPING, nullptr, SF_TRUE);
+  // Without this libsndfile converts float samples to int16 unscaled (0.25 → 0).
+  sf_command(file, SFC_SET_SCALE_FLOAT_INT_READ, nullptr, SF_TRUE);
   std::vector<Sample> samples(static_cast<std::size_t>(info.frames));
   const sf_count_t got = sf_readf_short(file, samples.data(), info.frames);
   if (got < 0) return fail(name + ": " + sf_strerror(file));
