@@ -3,6 +3,7 @@
 #include <sndfile.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 
@@ -29,12 +30,20 @@ Expected<std::vector<Sample>> read_open(SNDFILE* file, const SF_INFO& info, cons
   if (info.frames > max_frames)
     return fail(name + ": " + std::to_string(static_cast<double>(info.frames) / kSampleRate) +
                 " s long; at most " + std::to_string(static_cast<int>(kMaxWavSeconds)) + " s");
-  // Float files are clipped rather than wrapped when they exceed full scale.
-  sf_command(file, SFC_SET_CLIPPING, nullptr, SF_TRUE);
-  // Without this libsndfile converts float samples to int16 unscaled (0.25 → 0).
-  sf_command(file, SFC_SET_SCALE_FLOAT_INT_READ, nullptr, SF_TRUE);
   std::vector<Sample> samples(static_cast<std::size_t>(info.frames));
-  const sf_count_t got = sf_readf_short(file, samples.data(), info.frames);
+  sf_count_t got = 0;
+  const int subtype = info.format & SF_FORMAT_SUBMASK;
+  if (subtype == SF_FORMAT_FLOAT || subtype == SF_FORMAT_DOUBLE) {
+    // libsndfile's float → short either leaves values unscaled (0.25 → 0) or
+    // normalises by the file's peak; full scale 1.0 = 32767, clipped, is what is meant.
+    std::vector<float> f(samples.size());
+    got = sf_readf_float(file, f.data(), info.frames);
+    for (sf_count_t i = 0; i < got; ++i)
+      samples[static_cast<std::size_t>(i)] = static_cast<Sample>(std::lround(
+          std::clamp(static_cast<double>(f[static_cast<std::size_t>(i)]) * 32767.0, -32768.0, 32767.0)));
+  } else {
+    got = sf_readf_short(file, samples.data(), info.frames);
+  }
   if (got < 0) return fail(name + ": " + sf_strerror(file));
   // A truncated data chunk reads short; keep what is there (libsndfile already
   // said how long it believed the file to be).
