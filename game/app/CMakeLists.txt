@@ -17,7 +17,7 @@ target_include_directories(game_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(game_app PRIVATE RHP_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
   RHP_DEFAULT_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts" RHP_BUILD_ID="rhp-${PROJECT_VERSION}-${rhp_git_rev}")
 target_link_libraries(game_app PUBLIC game::render game::present rhp::figure rhp::behavior rhp::motion rhp::symbol
-  rhp::body rhp::core rhp_bench game::sim game::bots game::ui rhp::net rhp::acquire)
+  rhp::body rhp::core rhp_bench game::sim game::bots game::ui rhp::net rhp::acquire rhp::voice)
 
 add_executable(rhp main.cpp)
 target_compile_options(rhp PRIVATE ${RHP_WARNINGS})

@@ -292,6 +292,9 @@ void add_acquire(CLI::App& app, int& code, AllOptions& all) {
   c->add_flag("--no-early", o->no_early, "point only when the arm is fully extended");
   c->add_option("--unit-scale", o->unit_scale, "BVH: metres per file unit (default: inferred)");
   c->add_option("--seconds", o->seconds, "live sources: stop after this long")->check(CLI::Range(0, 86400));
+  c->add_option("--audio", o->audio, "a 16 kHz mono WAV file: spoken words as say symbols");
+  c->add_option("--scenario", o->scenario, "--audio: the words of pointing, free_play or lesson:<name>");
+  c->add_option("--names", o->names, "--audio: names a lesson's {X} may be (default: the lesson cast)");
   c->add_flag("--json", o->json, "one JSON object per symbol edge");
   c->callback([o, &code] { code = run_symbolize(*o); });
 

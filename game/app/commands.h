@@ -160,6 +160,9 @@ struct SymbolizeOptions {
   bool no_early = false;               // pointing only when the arm is fully extended
   double unit_scale = 0.0;             // BVH metres per unit (0: infer)
   int seconds = 0;                     // live sources: stop after this long (0: until the source ends)
+  std::string audio;                   // a 16 kHz mono WAV: spoken words → say(token)
+  std::string scenario = "pointing";   // --audio: whose words (pointing, free_play, lesson:<name>)
+  std::vector<std::string> names;  // --audio: who "{B}" in a lesson line may be (default: the lesson cast)
   bool json = false;
 };
 int run_symbolize(const SymbolizeOptions& o);

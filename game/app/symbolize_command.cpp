@@ -2,7 +2,9 @@
 // calibrated rig, a VMC stream, or the scripted performer) through the
 // recognisers and the transfer rules in force, printing the symbols a site
 // would send with their times in seconds — one JSON object a line with --json,
-// for evaluation.
+// for evaluation. With --audio, a WAV file through the keyword spotter instead:
+// the scenario's spoken words as say(token) symbols.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -13,13 +15,17 @@
 
 #include "game/app/capture_loop.h"
 #include "game/app/commands.h"
+#include "game/app/play_session.h"
 #include "game/app/vmc_listener.h"
+#include "game/sim/scenario.h"
 #include "net/transport.h"
 #include "rhp/acquire/bvh.h"
 #include "rhp/acquire/camera_capture.h"
 #include "rhp/acquire/camera_model.h"
 #include "rhp/symbol/symbolizer.h"
 #include "rhp/symbol/transfer_rules.h"
+#include "rhp/voice/keyword_spotter.h"
+#include "rhp/voice/wav_file.h"
 
 namespace rhp::app {
 
@@ -52,12 +58,118 @@ void print(const std::vector<symbol::Recognized>& edges, bool json, std::int64_t
   std::fflush(stdout);
 }
 
+// Only what loading a scenario needs: its declaration (the words) is read at
+// load; no handler runs.
+class WordsOnlyEngine final : public game::sim::ScenarioEngine {
+ public:
+  std::int32_t tick() const override { return 0; }
+  const std::vector<ParticipantInfo>& participants() const override { return participants_; }
+  void show(std::string_view) override {}
+  void bubble(int, std::string_view) override {}
+  void feedback(int, std::string_view) override {}
+  void add_score(int, std::int64_t) override {}
+  std::int64_t score(int) const override { return 0; }
+  void set_timer(std::string_view, std::int32_t) override {}
+  void cancel_timer(std::string_view) override {}
+  void prompt(int, std::string_view) override {}
+  void finish(std::string_view) override {}
+  void log(std::string_view) override {}
+  std::uint32_t random_below(std::uint32_t) override { return 0; }
+
+ private:
+  std::vector<ParticipantInfo> participants_;
+};
+
+std::string json_escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out;
+}
+
+int run_symbolize_audio(const SymbolizeOptions& o) {
+  auto source = load_scenario_source(o.scenario);
+  if (!source.ok()) {
+    std::fprintf(stderr, "rhp symbolize: %s\n", source.error().message.c_str());
+    return 2;
+  }
+  WordsOnlyEngine engine;
+  auto scenario = game::sim::Scenario::load(source.value().text, source.value().name, engine);
+  if (!scenario.ok()) {
+    std::fprintf(stderr, "rhp symbolize: %s\n", scenario.error().message.c_str());
+    return 1;
+  }
+  const std::vector<std::string>& words = scenario.value()->info().words;
+  if (words.empty()) {
+    std::fprintf(stderr, "rhp symbolize: %s declares no words to say\n", source.value().name.c_str());
+    return 2;
+  }
+  // A lesson's {B} is a participant's name: the lesson cast (play_session.cpp's
+  // seat names), with and without the title, unless --names says otherwise.
+  std::vector<std::string> names = o.names;
+  if (names.empty() && o.scenario.rfind("lesson:", 0) == 0)
+    names = {"Mr. Blue", "Mr. Green", "Mr. White", "Blue", "Green", "White", "Teacher"};
+  auto audio = voice::read_wav(o.audio);
+  if (!audio.ok()) {
+    std::fprintf(stderr, "rhp symbolize: %s\n", audio.error().message.c_str());
+    return 1;
+  }
+  auto spotter = voice::KeywordSpotter::create(words, names);
+  if (!spotter.ok()) {
+    std::fprintf(stderr, "rhp symbolize: %s\n", spotter.error().message.c_str());
+    return 1;
+  }
+  // The voice activity takes its first frame for the room; a file that begins
+  // mid-word would set the noise floor at the word. Half a second of silence
+  // first, taken off the times again.
+  constexpr double kLeadIn = 0.5;
+  const std::vector<voice::Sample> lead_in(static_cast<std::size_t>(kLeadIn * voice::kSampleRate), 0);
+  std::vector<voice::SpottedWord> spotted;
+  Status st = spotter.value().process(lead_in, spotted);
+  if (st.ok()) st = spotter.value().process(audio.value(), spotted);
+  if (st.ok()) st = spotter.value().flush(spotted);
+  for (voice::SpottedWord w : spotted) {
+    w.start_s = std::max(0.0, w.start_s - kLeadIn);
+    w.end_s = std::max(0.0, w.end_s - kLeadIn);
+    w.decided_s -= kLeadIn;
+    const symbol::Symbol s = symbol::Symbol::say(static_cast<std::uint16_t>(w.token));
+    const std::string& token = words[w.token];
+    if (o.json) {
+      // t: when the site would send it (the spotter's decision); the word itself in start/end.
+      std::printf(
+          "{\"t\":%.3f,\"edge\":\"start\",\"label\":\"say\",\"params\":[%zu],\"symbol\":\"%s\","
+          "\"confidence\":%.2f,\"token\":\"%s\",\"start\":%.3f,\"end\":%.3f}\n",
+          w.decided_s, w.token, symbol::to_string(s).c_str(), w.confidence, json_escaped(token).c_str(),
+          w.start_s, w.end_s);
+    } else {
+      std::printf("%8.3f  %s  \"%s\"  (%.2f)\n", w.decided_s, symbol::to_string(s).c_str(), token.c_str(),
+                  w.confidence);
+    }
+  }
+  std::fflush(stdout);
+  if (!st.ok()) {
+    std::fprintf(stderr, "rhp symbolize: %s: %s\n", o.audio.c_str(), st.error().message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 }  // namespace
 
 int run_symbolize(const SymbolizeOptions& o) {
+  if (!o.audio.empty()) {
+    if (!o.bvh.empty() || !o.cameras.empty() || o.vmc_port > 0 || o.scripted) {
+      std::fprintf(stderr, "rhp symbolize: --audio is a source of its own; give no other\n");
+      return 2;
+    }
+    return run_symbolize_audio(o);
+  }
   const int kinds =
       (o.bvh.empty() ? 0 : 1) + (o.cameras.empty() ? 0 : 1) + (o.vmc_port > 0 ? 1 : 0) + (o.scripted ? 1 : 0);
   if (kinds != 1) {
