@@ -186,3 +186,11 @@ set_tests_properties(e2e.bench_bandwidth_json PROPERTIES
   FAIL_REGULAR_EXPRESSION "RHP_ASSERT")
 add_test(NAME e2e.symbolize_bad_bvh COMMAND rhp symbolize ${PROJECT_SOURCE_DIR}/README.md --json)
 set_tests_properties(e2e.symbolize_bad_bvh PROPERTIES PASS_REGULAR_EXPRESSION "README.md:1: ")
+
+# voice
+# Spoken words as symbols: espeak-ng's "A", "B", "C" through `rhp symbolize --audio`,
+# and a wrong-rate WAV and a garbage file refused.
+add_test(NAME e2e.symbolize_audio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/voice/symbolize_audio.sh $<TARGET_FILE:rhp>
+                                          ${CMAKE_CURRENT_BINARY_DIR}/voice/symbolize_audio)
+set_tests_properties(e2e.symbolize_audio PROPERTIES PASS_REGULAR_EXPRESSION "ok: say A B C"
+                     FAIL_REGULAR_EXPRESSION "FAIL|RHP_ASSERT")
