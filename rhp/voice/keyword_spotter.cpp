@@ -246,10 +246,22 @@ struct KeywordSpotter::Impl {
     const char* hyp = ps_get_hyp(ps.get(), &score);
     if (!hyp || !*hyp) return {};
     const double base = static_cast<double>(utt_start_sample) / kSampleRate;
+    // As in grammar mode the frames run on across utterances; a detection
+    // ends on the frame just decoded, which gives the offset.
+    int last_end = 0;
+    for (ps_seg_t* seg = ps_seg_iter(ps.get()); seg; seg = ps_seg_next(seg)) {
+      int sf = 0, ef = 0;
+      ps_seg_frames(seg, &sf, &ef);
+      last_end = std::max(last_end, ef);
+    }
+    const int offset = last_end - (ps_get_n_frames(ps.get()) - 1);
     for (ps_seg_t* seg = ps_seg_iter(ps.get()); seg; seg = ps_seg_next(seg)) {
       const char* w = ps_seg_word(seg);
       if (!w) continue;
-      const auto it = keyphrase_token.find(w);
+      // Keyphrase segments come back with trailing blanks ("a ").
+      std::string phrase(w);
+      while (!phrase.empty() && phrase.back() == ' ') phrase.pop_back();
+      const auto it = keyphrase_token.find(phrase);
       if (it == keyphrase_token.end()) continue;
       int sf = 0, ef = 0;
       ps_seg_frames(seg, &sf, &ef);
@@ -257,8 +269,8 @@ struct KeywordSpotter::Impl {
       const std::int32_t prob = ps_seg_prob(seg, &ascr, &lscr, &lback);
       SpottedWord sw;
       sw.token = it->second;
-      sw.start_s = base + sf * kDecoderFrameS;
-      sw.end_s = base + (ef + 1) * kDecoderFrameS;
+      sw.start_s = base + (sf - offset) * kDecoderFrameS;
+      sw.end_s = base + (ef + 1 - offset) * kDecoderFrameS;
       sw.decided_s = now_s();
       sw.confidence = std::clamp(logmath_exp(ps_get_logmath(ps.get()), prob), 0.0, 1.0);
       out.push_back(sw);

@@ -27,11 +27,11 @@ inline constexpr double kMaxUtteranceSeconds = 15.0;
 enum class SpotterMode {
   // Per utterance, a JSGF grammar "one or more of the phrases"; decided when
   // the utterance ends (after the VAD's hangover). Measured more accurate on
-  // espeak-ng speech, so the default (figures in the branch report).
+  // espeak-ng speech (92 % vs 38 %), so the default.
   grammar,
   // PocketSphinx keyphrase search inside each utterance; a phrase is decided
-  // as soon as its score passes kws_threshold (lower delay, more misses and
-  // false alarms on one-syllable words).
+  // as soon as its score passes kws_threshold (lower delay, but measured 38 %
+  // right at best on espeak-ng's words: misses and false alarms on one-syllable words).
   keyphrase,
 };
 
@@ -39,9 +39,10 @@ struct SpotterConfig {
   std::string model_dir = "";  // "" = Debian's en-us model (RHP_POCKETSPHINX_MODEL)
   SpotterMode mode = SpotterMode::grammar;
   // Keyphrase mode: the detection threshold per phrase (PocketSphinx's
-  // /1e-N/). Measured on espeak-ng's letters: 1e-20 is the best of
-  // 1e-5 .. 1e-40 tried (see keyword_spotter_test.cpp).
-  double kws_threshold = 1e-20;
+  // /1e-N/). Measured on the 48 espeak-ng words of keyword_spotter_test.cpp:
+  // 1e-30 6 %, 1e-20 29 %, 1e-10 38 %, 1e-5 33 %, 1e-1 38 %, 1 27 % — a single
+  // letter ("a" is also the schwa AH) fires on anything; far below grammar mode.
+  double kws_threshold = 1e-10;
   // Grammar mode: utterances shorter than this are not decoded (a cough, a click).
   double min_utterance_s = 0.12;
   // Grammar mode: words the grammar offers besides the phrases, so that noise,

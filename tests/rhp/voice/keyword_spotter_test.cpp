@@ -25,9 +25,11 @@ const std::vector<std::string> kVoices = {"en-us", "en", "en+f3", "en+m3"};
 const std::vector<int> kSpeeds = {130, 170};
 
 KeywordSpotter make(const std::vector<std::string>& phrases, const std::vector<std::string>& names = {},
-                    SpotterMode mode = SpotterMode::grammar) {
+                    SpotterMode mode = SpotterMode::grammar,
+                    double kws_threshold = SpotterConfig{}.kws_threshold) {
   SpotterConfig c;
   c.mode = mode;
+  c.kws_threshold = kws_threshold;
   auto s = KeywordSpotter::create(phrases, names, c);
   EXPECT_TRUE(s.ok()) << s.error().message;
   return std::move(s).value();
@@ -76,11 +78,12 @@ double percentile(std::vector<double> v, double p) {
 }
 
 // Accuracy per voice and speed over both vocabularies; prints the figures.
-double accuracy(SpotterMode mode, const char* mode_name) {
+double accuracy(SpotterMode mode, const char* mode_name,
+                double kws_threshold = SpotterConfig{}.kws_threshold) {
   int right = 0, total = 0;
   std::vector<double> delays;
-  KeywordSpotter pointing = make(kPointing, {}, mode);
-  KeywordSpotter free_play = make(kFreePlay, {}, mode);
+  KeywordSpotter pointing = make(kPointing, {}, mode, kws_threshold);
+  KeywordSpotter free_play = make(kFreePlay, {}, mode, kws_threshold);
   for (const std::string& voice : kVoices) {
     for (int speed : kSpeeds) {
       Score a = score(pointing, kPointing, voice, speed);
@@ -104,7 +107,10 @@ TEST(KeywordSpotter, SpotsTheGamesWordsAcrossVoicesAndSpeeds) {
 
 // The other mode, for the figures only (run with --gtest_also_run_disabled_tests).
 TEST(KeywordSpotter, DISABLED_KeyphraseModeFigures) {
-  EXPECT_GE(accuracy(SpotterMode::keyphrase, "keyphrase"), 0.0);
+  for (const double threshold : {1e-30, 1e-20, 1e-10, 1e-5, 1e-1, 1.0}) {
+    std::printf("kws_threshold %g\n", threshold);
+    EXPECT_LT(accuracy(SpotterMode::keyphrase, "keyphrase", threshold), 0.9);  // measured below grammar mode
+  }
 }
 
 TEST(KeywordSpotter, NothingInSilenceOrNoise) {
