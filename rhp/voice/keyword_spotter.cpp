@@ -115,6 +115,7 @@ struct KeywordSpotter::Impl {
       return fail("keyword spotter: cannot start an utterance at " + time_text());
     in_utt = true;
     utt_samples = 0;
+    utt_audio.clear();
     utt_voiced_frames = 0;
     return {};
   }
@@ -131,7 +132,7 @@ struct KeywordSpotter::Impl {
     utt_samples += static_cast<std::int64_t>(frame.size());
     if (level_dbfs(frame) > vad.threshold_dbfs() && zero_crossing_rate(frame) < kMaxVoicedCrossings)
       ++utt_voiced_frames;
-    if (!warmed_up && utt_audio.size() + frame.size() <= utt_audio.capacity())
+    if ((!warmed_up || config.second_pass) && utt_audio.size() + frame.size() <= utt_audio.capacity())
       utt_audio.insert(utt_audio.end(), frame.begin(), frame.end());
     return {};
   }
@@ -194,15 +195,15 @@ struct KeywordSpotter::Impl {
       return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     if (static_cast<double>(utt_samples) / kSampleRate < config.min_utterance_s) return {};
     if (utt_voiced_frames < kMinVoicedFrames) return {};
-    if (!warmed_up) {
-      warmed_up = true;
-      if (config.warm_up_first_utterance) {
+    if (!warmed_up || config.second_pass) {
+      if (config.warm_up_first_utterance || config.second_pass) {
         if (ps_start_utt(ps.get()) < 0 ||
             ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, FALSE) < 0 ||
             ps_end_utt(ps.get()) < 0)
-          return fail("keyword spotter: the decoder failed on the first utterance again at " + time_text());
+          return fail("keyword spotter: the decoder failed on the utterance's second pass at " + time_text());
       }
-      utt_audio = {};  // only the first utterance is kept
+      warmed_up = true;
+      if (!config.second_pass) utt_audio = {};  // only the first utterance was kept
     }
     std::int32_t score = 0;
     if (!ps_get_hyp(ps.get(), &score)) return {};
@@ -478,7 +479,7 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
   impl->history_frames =
       static_cast<std::size_t>(c.vad.onset_frames + std::max(c.vad.pre_roll_frames, kSpotterPreRollFrames));
   impl->history.assign(impl->history_frames * kFrameSamples, 0);
-  if (c.mode == SpotterMode::grammar && c.warm_up_first_utterance)
+  if (c.mode == SpotterMode::grammar && (c.warm_up_first_utterance || c.second_pass))
     impl->utt_audio.reserve(static_cast<std::size_t>(kMaxUtteranceSeconds * kSampleRate) +
                             impl->history_frames * kFrameSamples + kFrameSamples);
   return KeywordSpotter(std::move(impl));

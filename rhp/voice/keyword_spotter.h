@@ -54,6 +54,10 @@ struct SpotterConfig {
   // after PocketSphinx's live CMN has adapted to it (measured: a cold decoder
   // hears espeak-ng's first "A" as "b").
   bool warm_up_first_utterance = true;
+  // Grammar mode: every utterance decoded twice, the second time with the
+  // CMN adapted to it (twice the CPU). Measured: no change on 115 s of
+  // espeak-ng A/B/C, so off.
+  bool second_pass = false;
   VadConfig vad = {};
 };
 
