@@ -1,6 +1,7 @@
 #include "rhp/voice/keyword_spotter.h"
 
 #include <pocketsphinx.h>
+#include <sphinxbase/jsgf.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -365,7 +366,9 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
                                  "-logfn", "/dev/null", "-dither", "yes", nullptr);
   if (!config) return fail("keyword spotter: PocketSphinx refused its configuration (model " + dir + ")");
   impl->ps.reset(ps_init(config));
-  // ps_init takes the configuration over (pocketsphinx.h: retain it to keep it): not freed here.
+  // ps_init keeps its own reference (measured under LeakSanitizer: without
+  // this free, one configuration leaks per spotter).
+  cmd_ln_free_r(config);
   if (!impl->ps) return fail("keyword spotter: PocketSphinx cannot load the model in " + dir);
   ps_decoder_t* ps = impl->ps.get();
 
@@ -433,8 +436,17 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
       if (!in_phrases && in_dict(w)) g += " | " + w;
     }
     g += " );\n";
-    if (ps_set_jsgf_string(ps, kSearch, g.c_str()) < 0)
-      return fail("keyword spotter: PocketSphinx refused the phrases' grammar");
+    // Parsed here rather than by ps_set_jsgf_string, which in Debian's 0.8
+    // never frees the parsed grammar (LeakSanitizer: ~7 KB per spotter).
+    jsgf_t* jsgf = jsgf_parse_string(g.c_str(), nullptr);
+    jsgf_rule_t* rule = jsgf ? jsgf_get_public_rule(jsgf) : nullptr;
+    fsg_model_t* fsg =
+        rule ? jsgf_build_fsg(jsgf, rule, ps_get_logmath(ps), cmd_ln_float32_r(ps_get_config(ps), "-lw"))
+             : nullptr;
+    const int rc = fsg ? ps_set_fsg(ps, kSearch, fsg) : -1;
+    if (fsg) fsg_model_free(fsg);  // the search keeps its own reference
+    if (jsgf) jsgf_grammar_free(jsgf);
+    if (rc < 0) return fail("keyword spotter: PocketSphinx refused the phrases' grammar");
   } else {
     // Every phrase with every name filled in, one keyphrase line each.
     std::string lines;
