@@ -24,6 +24,10 @@ namespace {
 constexpr double kDecoderFrameS = 0.01;  // PocketSphinx's 100 frames a second
 constexpr const char* kSearch = "rhp";
 constexpr int kSpotterPreRollFrames = 15;  // 300 ms
+// Extra decodes of a stream's first utterance. Measured on espeak-ng: 0 → the
+// first "A" heard as "b"; 1 → right; 2 or 3 → a lesson's first "Nice to meet
+// you!" right but the first "A" wrong again. The cold start stays fragile.
+constexpr int kWarmUpPasses = 1;
 // Every phrase has a vowel: an utterance with fewer voiced frames (loud, with
 // a zero-crossing rate below that of hiss) than this is noise, not decoded
 // into a word (measured: 1 s of white noise at -40 dBFS otherwise gives "c").
@@ -198,10 +202,15 @@ struct KeywordSpotter::Impl {
     if (utt_voiced_frames < kMinVoicedFrames) return {};
     if (!warmed_up || config.second_pass) {
       if (config.warm_up_first_utterance || config.second_pass) {
-        if (ps_start_utt(ps.get()) < 0 ||
-            ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, FALSE) < 0 ||
-            ps_end_utt(ps.get()) < 0)
-          return fail("keyword spotter: the decoder failed on the utterance's second pass at " + time_text());
+        // The first utterance again once the live CMN has seen it (kWarmUpPasses).
+        const int passes = warmed_up ? 1 : kWarmUpPasses;
+        for (int pass = 0; pass < passes; ++pass) {
+          if (ps_start_utt(ps.get()) < 0 ||
+              ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, FALSE) < 0 ||
+              ps_end_utt(ps.get()) < 0)
+            return fail("keyword spotter: the decoder failed on the utterance's second pass at " +
+                        time_text());
+        }
       }
       warmed_up = true;
       if (!config.second_pass) utt_audio = {};  // only the first utterance was kept

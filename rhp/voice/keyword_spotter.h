@@ -50,9 +50,10 @@ struct SpotterConfig {
   // onto the nearest phrase (measured: without them 3 s of noise gave a
   // spurious "b"). Words of the phrases themselves are left out.
   std::vector<std::string> garbage_words = {"shh", "hmm"};
-  // Grammar mode: the first utterance of a stream is decoded a second time,
-  // after PocketSphinx's live CMN has adapted to it (measured: a cold decoder
-  // hears espeak-ng's first "A" as "b").
+  // Grammar mode: the first utterance of a stream is decoded again after
+  // PocketSphinx's live CMN has adapted to it (measured: a cold decoder hears
+  // espeak-ng's first "A" as "b"). Still fragile: a lesson's first line can
+  // come out as "shh" (see kWarmUpPasses in the .cpp).
   bool warm_up_first_utterance = true;
   // Grammar mode: every utterance decoded twice, the second time with the
   // CMN adapted to it (twice the CPU). Measured: no change on 115 s of
