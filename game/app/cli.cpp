@@ -164,6 +164,9 @@ void add_render(CLI::App& app, int& code, AllOptions& all) {
   c->add_option("--size", o->size, "WxH, e.g. 1280x720");
   c->add_option("--show-as", o->show_as, "show everyone as this pack, as a site may");
   c->add_option("--screen-text", o->screen_text, "text on the classroom board");
+  c->add_option("--mouth", o->mouth_open, "how open every avatar's mouth is, 0..1 (as if speaking)")
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--bubble", o->bubble, "words in a speech bubble above every avatar");
   auto* shot = c->add_option("--screenshot", o->screenshot, "write the frame to this PNG");
   auto* win = c->add_flag("--window", o->window, "show a window instead");
   shot->excludes(win);

@@ -74,6 +74,8 @@ struct RenderOptions {
   std::string size = "1280x720";
   std::string show_as;
   std::string screen_text;
+  float mouth_open = 0.0f;  // every avatar's mouth, 0..1
+  std::string bubble;       // every avatar's speech bubble ("": none)
   std::string screenshot;
   bool window = false;
   // bench render only

@@ -36,6 +36,8 @@ struct RenderArgs {
   bool window = false;
   bool json = false;
   double min_time_s = 2.0;
+  float mouth_open = 0.0f;
+  std::string bubble;
 };
 
 // The command line's options as a scene; false on a bad value (message printed).
@@ -53,6 +55,8 @@ bool to_render_args(const RenderOptions& o, RenderArgs& out) {
   out.window = o.window;
   out.json = o.json;
   out.min_time_s = o.min_time_s;
+  out.mouth_open = o.mouth_open;
+  out.bubble = o.bubble;
   const auto wh = split(o.size, 'x');
   if (wh.size() == 2) {
     out.width = std::atoi(wh[0].c_str());
@@ -116,6 +120,11 @@ Expected<std::unique_ptr<Session>> open_session(const RenderArgs& r, bool visibl
   auto scene = RenderScene::create(r.spec, s->models, s->library);
   if (!scene.ok()) return scene.error();
   s->scene = std::move(scene).value();
+  // Everyone speaks alike (--mouth, --bubble), so one screenshot shows it.
+  if (r.mouth_open > 0.0f || !r.bubble.empty()) {
+    for (std::size_t i = 0; i < s->scene->size(); ++i) s->scene->set_speech(i, r.mouth_open, r.bubble);
+    s->scene->update(r.spec.ticks);
+  }
   for (const auto& note : s->scene->notes()) std::fprintf(stderr, "rhp render: %s\n", note.c_str());
   auto camera = camera_for(r, *s->scene);
   if (!camera.ok()) return camera.error();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "rhp/core/assert.h"
 #include "rhp/symbol/symbol.h"
 
 namespace rhp::app {
@@ -52,6 +53,7 @@ Expected<std::unique_ptr<RenderScene>> RenderScene::create(const SceneSpec& spec
   }
   // Where the others stand, seen from each avatar (its own frame), at chest height.
   s->layouts_.resize(n);
+  s->speech_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const glm::mat4 to_local = glm::inverse(s->placements_[i]);
     for (std::size_t k = 0; k < addressable; ++k)
@@ -88,9 +90,16 @@ void RenderScene::apply(std::size_t i, const behavior::ActionEvent& event, std::
   presenters_[i].apply(event, motion::TargetLayout{layouts_[i]}, mental);
 }
 
+void RenderScene::set_speech(std::size_t i, float mouth_open, std::string bubble) {
+  RHP_ASSERT(i < speech_.size(), "RenderScene::set_speech: no such avatar");
+  speech_[i].mouth_open = mouth_open;
+  speech_[i].bubble = std::move(bubble);
+}
+
 void RenderScene::update(double tick) {
   draws_.resize(presenters_.size());
   for (std::size_t i = 0; i < presenters_.size(); ++i) {
+    presenters_[i].set_mouth_open(speech_[i].mouth_open);
     presenters_[i].update(tick);
     game::render::AvatarDraw& d = draws_[i];
     d.figure = gpu_[gpu_of_[i]].get();
@@ -99,6 +108,7 @@ void RenderScene::update(double tick) {
     d.placement = placements_[i];
     d.tint = presenters_[i].pack().manifest.display_colour;
     d.name_tag = names_[i];
+    d.bubble = speech_[i].bubble;  // copy-assign: reuses d.bubble's capacity
   }
 }
 

@@ -39,6 +39,10 @@ class RenderScene {
   // Hands avatar `i` a planner event of the sim (presentation of a game).
   void apply(std::size_t i, const behavior::ActionEvent& event, std::span<const Fixed> mental = {});
   void set_screen_text(std::string text) { spec_.screen_text = std::move(text); }
+  // Avatar `i` speaks: how open its mouth is (0..1, clamped; from the voice's
+  // loudness) and the words recognised (a speech bubble; empty: none). Both
+  // show from the next update() until set again. `i` < size().
+  void set_speech(std::size_t i, float mouth_open, std::string bubble);
   // Moves every avatar's motion to `tick` and rebuilds the draw list.
   void update(double tick);
   game::render::FrameDesc frame(const game::render::Camera& camera) const;
@@ -55,6 +59,11 @@ class RenderScene {
   std::vector<std::unique_ptr<game::render::GpuFigure>> gpu_;  // one per distinct pack
   std::vector<std::size_t> gpu_of_;                            // per avatar
   std::vector<std::string> names_;
+  struct Speech {
+    float mouth_open = 0.0f;
+    std::string bubble;
+  };
+  std::vector<Speech> speech_;  // per avatar
   std::vector<game::render::AvatarDraw> draws_;
   std::vector<std::vector<glm::vec3>> layouts_;  // per avatar: where the others are, in its frame
   std::vector<std::string> notes_;

@@ -1,6 +1,7 @@
 #include "game/present/avatar_pack.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <system_error>
 
@@ -79,6 +80,16 @@ void read_bones(Reader& r, const Json& doc, PackManifest& out) {
     out.bones.emplace_back(it.key(), joint);
   }
 }
+
+std::string number_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// A VRM mouth-open blend shape: 1.0's "aa" expression, 0.x's "A" clip. Only
+// named: the figure keeps morph target names, not their deltas.
+bool is_mouth_morph(const std::string& name) { return name == "aa" || name == "A" || name == "Fcl_MTH_A"; }
 
 std::string size_text(std::size_t bytes) {
   if (bytes >= (1u << 20))
@@ -164,7 +175,7 @@ std::vector<std::string> parse_manifest(std::string_view text, std::string_view 
   check_member(source, problems, [&](Reader& r) {
     return r.only_keys(doc, "",
                        {"format", "version", "name", "kind", "figure", "motion_model", "bones", "licence",
-                        "author", "display_colour"});
+                        "author", "display_colour", "mouth"});
   });
   check_member(source, problems, [&](Reader& r) {
     if (!r.string_member(doc, "name", "", out.name, kRequired)) return false;
@@ -223,6 +234,20 @@ std::vector<std::string> parse_manifest(std::string_view text, std::string_view 
     out.display_colour = *c;
     return true;
   });
+  check_member(source, problems, [&](Reader& r) {
+    const Json* mouth = r.member(doc, "mouth", "", kOptional);
+    if (mouth == nullptr) return true;
+    if (!r.only_keys(*mouth, "/mouth", {"jaw_open_degrees"})) return false;
+    double degrees = kDefaultJawOpenDegrees;
+    if (!r.number_member(*mouth, "jaw_open_degrees", "/mouth", degrees, kOptional)) return false;
+    // NaN fails both comparisons, so it is refused too.
+    if (!(degrees >= 0.0 && degrees <= static_cast<double>(kMaxJawOpenDegrees)))
+      return r.error_at("/mouth/jaw_open_degrees",
+                        "must be a number from 0 to " + number_text(kMaxJawOpenDegrees) +
+                            " (degrees the jaw opens at full voice), not " + number_text(degrees));
+    out.jaw_open_degrees = static_cast<float>(degrees);
+    return true;
+  });
   if (out.kind == FigureKind::creature && out.motion_model.empty())
     problems.push_back(std::string(source) +
                        ": /: a creature needs its own \"motion_model\" (the humanoid one moves human limbs)");
@@ -249,6 +274,18 @@ PackReport check_pack(const std::string& folder, const PackContext& context) {
                            dir_name + "\"; it is known by its manifest name");
 
   load_figure_into((fs::path(folder) / m.figure).string(), m.kind, m.bones, report, pack);
+  if (pack.figure) {
+    // A speaking avatar opens its mouth with the jaw bone (AvatarPresenter::set_mouth_open).
+    if (pack.map[rhp::body::Bone::jaw] == rhp::figure::kNone)
+      report.notes.push_back(manifest_path + ": no jaw bone mapped: the mouth does not move when speaking");
+    for (const auto& mesh : pack.figure->skinned_meshes())
+      for (const auto& name : mesh.morph_targets.names)
+        if (is_mouth_morph(name))
+          // Not driven: the renderer draws no morph targets, so the jaw bone
+          // is the only way the mouth opens.
+          report.notes.push_back(manifest_path + ": mesh \"" + mesh.name + "\" has the mouth blend shape \"" +
+                                 name + "\"; it is not driven (no morph rendering), the jaw bone is");
+  }
 
   if (!m.motion_model.empty()) {
     if (context.behavior == nullptr) {

@@ -26,6 +26,11 @@
 namespace game::present {
 
 inline constexpr std::size_t kMaxManifestBytes = 64u << 10;
+// How far a speaking avatar's jaw opens at full voice ("mouth": {"jaw_open_degrees"}),
+// when the manifest does not say, and the most a manifest may ask for (past it
+// the lower face folds into the neck).
+inline constexpr float kDefaultJawOpenDegrees = 20.0f;
+inline constexpr float kMaxJawOpenDegrees = 60.0f;
 
 // A humanoid plays the shared humanoid motion model unless it brings its own,
 // and must map the 15 required bones; a creature maps what it has and brings
@@ -42,6 +47,7 @@ struct PackManifest {
   std::string licence;
   std::string author;
   glm::vec3 display_colour{0.5f};
+  float jaw_open_degrees = kDefaultJawOpenDegrees;  // "mouth": {"jaw_open_degrees"}, 0..kMaxJawOpenDegrees
 };
 
 // Reads a manifest, checking each member on its own so that every problem is

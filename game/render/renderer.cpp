@@ -56,6 +56,7 @@ struct Renderer::State {
   GLuint text_vao = 0, text_vbo = 0;
   std::size_t text_capacity = 0;  // in vertices
   std::vector<TextVertex> text;
+  std::string bubble_lines;  // scratch for wrap_bubble_text, reserved once
 
   State() = default;
   State(const State&) = delete;
@@ -94,6 +95,8 @@ Renderer::~Renderer() = default;
 
 rhp::Expected<Renderer> Renderer::create(const RendererOptions& options) {
   auto s = std::make_unique<State>();
+  // Wrapped bubble text is at most kMaxBubbleLines lines of kBubbleLineChars and "\n"s.
+  s->bubble_lines.reserve(kMaxBubbleLines * (kBubbleLineChars + 1));
   s->options = options;
   auto figure = detail::Program::build("figure", detail::kFigureVertex, detail::kFigureFragment);
   if (!figure) return figure.error();
@@ -158,12 +161,103 @@ rhp::Expected<Renderer> Renderer::create(const RendererOptions& options) {
   return Renderer(std::move(s));
 }
 
+std::size_t wrap_bubble_text(std::string_view text, std::string& out) {
+  out.clear();
+  std::size_t lines = 0, column = 0;
+  std::size_t i = 0;
+  auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  while (i < text.size()) {
+    while (i < text.size() && is_space(text[i])) ++i;
+    if (i == text.size()) break;
+    std::size_t end = i;
+    while (end < text.size() && !is_space(text[end])) ++end;
+    std::string_view word = text.substr(i, end - i);
+    i = end;
+    while (!word.empty()) {
+      const std::size_t need = column == 0 ? word.size() : column + 1 + word.size();
+      if (lines == 0 || need > kBubbleLineChars) {
+        if (lines == kMaxBubbleLines) {
+          // No room: the last line says there was more.
+          while (column + 3 > kBubbleLineChars) {
+            out.pop_back();
+            --column;
+          }
+          out += "...";
+          return lines;
+        }
+        if (lines > 0) out += '\n';
+        ++lines;
+        column = 0;
+      } else {
+        out += ' ';
+        ++column;
+      }
+      // A word longer than a line is cut at the line's end.
+      const std::size_t take = std::min(word.size(), kBubbleLineChars - column);
+      for (std::size_t k = 0; k < take; ++k) {
+        const char c = word[k];
+        out += (c >= 32 && c <= 126) ? c : '?';
+      }
+      column += take;
+      word.remove_prefix(take);
+    }
+  }
+  return lines;
+}
+
 glm::vec3 Renderer::name_tag_anchor(const AvatarDraw& avatar) {
   if (avatar.figure == nullptr) return glm::vec3(avatar.placement[3]);
   const glm::vec3 lo = avatar.figure->rest_min(), hi = avatar.figure->rest_max();
   return glm::vec3(avatar.placement *
                    glm::vec4(0.5f * (lo.x + hi.x), hi.y + 0.12f, 0.5f * (lo.z + hi.z), 1.0f));
 }
+
+namespace {
+
+// A speech bubble whose tail's tip is at `tail_tip` (pixels, y down): a light
+// box with cut corners and a dark rim, a tail narrowing toward the head in
+// steps, dark text. Appends to `out`; `lines_scratch` holds the wrapped text.
+void draw_bubble(const detail::GlyphAtlas& atlas, std::string& lines_scratch, std::vector<TextVertex>& out,
+                 std::string_view text, glm::vec2 tail_tip, float text_px) {
+  const std::size_t lines = wrap_bubble_text(text, lines_scratch);
+  if (lines == 0) return;
+  const float scale = text_px / atlas.line_height();
+  float widest = 0.0f;
+  std::string_view rest = lines_scratch;
+  while (true) {
+    widest = std::max(widest, atlas.line_width(rest));
+    const std::size_t nl = rest.find('\n');
+    if (nl == std::string_view::npos) break;
+    rest.remove_prefix(nl + 1);
+  }
+  const float pad = 0.4f * text_px;
+  const float tail = 0.6f * text_px;
+  const float w = widest * scale + 2.0f * pad;
+  const float h = static_cast<float>(lines) * atlas.line_height() * scale + 2.0f * pad;
+  const glm::vec2 lo(tail_tip.x - 0.5f * w, tail_tip.y - tail - h);
+  const glm::vec2 hi(tail_tip.x + 0.5f * w, tail_tip.y - tail);
+  const glm::vec4 rim(0.15f, 0.15f, 0.18f, 0.9f), fill(0.98f, 0.98f, 0.95f, 0.95f);
+  const float r = std::min(0.3f * text_px, 0.25f * h);  // the corner cut
+  const float b = std::max(1.0f, 0.08f * text_px);      // rim width
+  // Box with cut corners: a wide and a tall quad, rim first, fill over it.
+  for (int layer = 0; layer < 2; ++layer) {
+    const float g = layer == 0 ? 0.0f : b;
+    const glm::vec4 c = layer == 0 ? rim : fill;
+    atlas.solid_quad(lo + glm::vec2(g, r), hi - glm::vec2(g, r), c, out);
+    atlas.solid_quad(lo + glm::vec2(r, g), hi - glm::vec2(r, g), c, out);
+  }
+  // The tail: rows narrowing toward the tip.
+  constexpr int kTailSteps = 4;
+  for (int k = 0; k < kTailSteps; ++k) {
+    const float t0 = static_cast<float>(k) / kTailSteps, t1 = static_cast<float>(k + 1) / kTailSteps;
+    const float half = 0.35f * text_px * (1.0f - t0);
+    atlas.solid_quad(glm::vec2(tail_tip.x - half, hi.y - b + t0 * (tail + b)),
+                     glm::vec2(tail_tip.x + half, hi.y + t1 * tail), fill, out);
+  }
+  atlas.layout(lines_scratch, lo + glm::vec2(pad), scale, glm::vec4(0.08f, 0.08f, 0.1f, 1.0f), out);
+}
+
+}  // namespace
 
 rhp::Status Renderer::draw(const Context& target, const FrameDesc& frame) {
   State& s = *state_;
@@ -312,11 +406,13 @@ rhp::Status Renderer::draw(const Context& target, const FrameDesc& frame) {
     atlas.layout(frame.screen_text, glm::vec2(0.0f), 1.0f, glm::vec4(0.95f, 0.95f, 0.88f, 1.0f), s.text);
     board_vertices = s.text.size();
   }
-  if (frame.draw_name_tags) {
+  if (frame.draw_name_tags || frame.draw_bubbles) {
     const float rows = static_cast<float>(height) / 720.0f;
     for (std::size_t i = 0; i < frame.avatars.size(); ++i) {
       const AvatarDraw& a = frame.avatars[i];
-      if (s.blocks[i] < 0 || a.name_tag.empty()) continue;
+      const bool tag = frame.draw_name_tags && !a.name_tag.empty();
+      const bool bubble = frame.draw_bubbles && !a.bubble.empty();
+      if (s.blocks[i] < 0 || (!tag && !bubble)) continue;
       const glm::vec3 anchor = name_tag_anchor(a);
       const std::optional<glm::vec2> px = to_pixels(frame.camera, width, height, anchor);
       if (!px) continue;
@@ -324,13 +420,18 @@ rhp::Status Renderer::draw(const Context& target, const FrameDesc& frame) {
       const float text_px =
           s.options.name_tag_pixels * rows * std::clamp(6.0f / std::max(d, 0.1f), 0.45f, 1.0f);
       const float scale = text_px / atlas.line_height();
-      const float w = atlas.line_width(a.name_tag) * scale;
       const float pad = 0.25f * text_px;
-      const glm::vec2 lo(px->x - 0.5f * w - pad, px->y - text_px - 2.0f * pad);
-      const glm::vec2 hi(px->x + 0.5f * w + pad, px->y);
-      atlas.solid_quad(lo, hi, glm::vec4(0.45f * a.tint, 0.8f), s.text);
-      atlas.layout(a.name_tag, glm::vec2(lo.x + pad, lo.y + pad), scale,
-                   glm::vec4(glm::mix(a.tint, glm::vec3(1.0f), 0.75f), 1.0f), s.text);
+      float top = px->y;  // the bubble's tail ends here: on the tag, else at the anchor
+      if (tag) {
+        const float w = atlas.line_width(a.name_tag) * scale;
+        const glm::vec2 lo(px->x - 0.5f * w - pad, px->y - text_px - 2.0f * pad);
+        const glm::vec2 hi(px->x + 0.5f * w + pad, px->y);
+        atlas.solid_quad(lo, hi, glm::vec4(0.45f * a.tint, 0.8f), s.text);
+        atlas.layout(a.name_tag, glm::vec2(lo.x + pad, lo.y + pad), scale,
+                     glm::vec4(glm::mix(a.tint, glm::vec3(1.0f), 0.75f), 1.0f), s.text);
+        top = lo.y - 0.3f * pad;
+      }
+      if (bubble) draw_bubble(atlas, s.bubble_lines, s.text, a.bubble, glm::vec2(px->x, top), text_px);
     }
   }
   if (!s.text.empty()) {

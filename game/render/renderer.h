@@ -1,7 +1,8 @@
 // game::render — draws one frame of a scene: the set (stage or classroom, with
 // the classroom board's text), the avatars skinned on the GPU with a toon look
 // (two-step key light over a hemisphere ambient, rim light, inverted-hull
-// outline), and each avatar's name tag in screen space above its head.
+// outline), each avatar's name tag in screen space above its head and, while
+// it speaks, a speech bubble with its recognised words above the tag.
 //
 // World frame: metres, +Y up, floor at y = 0; a figure faces +Z in its own frame
 // and `placement` maps that frame into the world (scene_layout.h).
@@ -34,6 +35,9 @@ struct AvatarDraw {
   glm::mat4 placement{1.0f};                  // figure frame → world
   glm::vec3 tint{1.0f};                       // the participant's display colour
   std::string name_tag{};                     // drawn above the head; empty: none
+  // Recognised words, drawn in a speech bubble above the name tag; empty: none.
+  // ASCII (other bytes show as '?'), word-wrapped by wrap_bubble_text().
+  std::string bubble{};
 };
 
 struct FrameDesc {
@@ -46,7 +50,20 @@ struct FrameDesc {
   // backdrop for the camera rig's closed loop.)
   std::optional<glm::vec3> background{};
   bool draw_name_tags = true;
+  bool draw_bubbles = true;
 };
+
+// A speech bubble holds at most this many lines of about this many characters.
+inline constexpr std::size_t kBubbleLineChars = 28;
+inline constexpr std::size_t kMaxBubbleLines = 3;
+
+// Word-wraps `text` for a speech bubble into `out` (cleared; its capacity is
+// kept, so a reserved string allocates nothing): lines of at most
+// kBubbleLineChars split at spaces ('\n' between them; a longer word is cut),
+// runs of whitespace collapsed, bytes outside printable ASCII as '?', and past
+// kMaxBubbleLines the last line ends in "...". Returns the line count (0 for
+// blank text).
+std::size_t wrap_bubble_text(std::string_view text, std::string& out);
 
 struct RendererOptions {
   std::string font_path = kDefaultFontPath;

@@ -56,6 +56,12 @@ add_test(NAME e2e.render_missing_pack_falls_back COMMAND ${rhp_under_x} render -
          --screenshot ${CMAKE_CURRENT_BINARY_DIR}/fallback.png)
 set_tests_properties(e2e.render_missing_pack_falls_back PROPERTIES
   PASS_REGULAR_EXPRESSION "P2: this site has no pack \"dragon\": showing \"human\".*stage, 2 avatars")
+# A speaking avatar (issue 7): the fish's and the human's mouths open with
+# --mouth, a speech bubble shows with --bubble.
+add_test(NAME e2e.render_speech
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render/speech.sh ${rhp_under_x} ${CMAKE_CURRENT_BINARY_DIR}/speech)
+set_tests_properties(e2e.render_speech PROPERTIES PASS_REGULAR_EXPRESSION "ok: speech rendered"
+                     FAIL_REGULAR_EXPRESSION "FAIL|RHP_ASSERT")
 add_test(NAME e2e.render_no_display
          COMMAND ${CMAKE_COMMAND} -E env DISPLAY=:999 $<TARGET_FILE:rhp> render --screenshot ${CMAKE_CURRENT_BINARY_DIR}/none.png)
 set_tests_properties(e2e.render_no_display PROPERTIES

@@ -16,6 +16,7 @@ enum Material { kOrange, kWhite, kBlack, kEyeWhite, kMaterialCount };
 constexpr float kTailEnd = -0.24f;  // the body's length along Z (fins reach past it)
 constexpr float kNoseEnd = 0.30f;
 constexpr float kCentreY = 1.0f;
+constexpr float kLipAhead = 0.02f;  // the mouth's centre ahead of the jaw hinge
 
 // Spindle profile in [0, 1]: zero at both ends, fullest a little ahead of the middle.
 float body_profile(float z) {
@@ -69,7 +70,8 @@ class FishBuilder {
       const float sx = side == 0 ? 1.0f : -1.0f;
       brow_[side] = joint(side == 0 ? "brow_L" : "brow_R", head_, {0.036f * sx, 0.066f, 0.018f});
     }
-    jaw_ = joint("jaw", head_, {0.0f, -0.03f, 0.07f});
+    // The hinge sits behind the lower lip, so the lip swings down when the jaw opens.
+    jaw_ = joint("jaw", head_, {0.0f, -0.03f, 0.05f});
     tail_ = joint("tail", body_, {0.0f, 0.0f, -0.12f});
     tail_fin_ = joint("tail_fin", tail_, {0.0f, 0.0f, -0.11f});
     for (int side = 0; side < 2; ++side) {
@@ -158,7 +160,8 @@ class FishBuilder {
       const WeightFn on_brow = on_joint(brow_[side]);
       add_ellipsoid(prim(kBlack), at(brow_[side]), {0.014f, 0.006f, 0.024f}, 12, on_brow);
     }
-    add_ellipsoid(prim(kBlack), at(jaw_), {0.024f, 0.011f, 0.028f}, 12, on_joint(jaw_));
+    add_ellipsoid(prim(kBlack), at(jaw_) + glm::vec3(0.0f, 0.0f, kLipAhead), {0.024f, 0.011f, 0.028f}, 12,
+                  on_joint(jaw_));
   }
 
   FigureSpec spec_;

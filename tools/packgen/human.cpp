@@ -1,5 +1,6 @@
-// The human: one skinned mesh on the 54 VRM 1.0 bones of the default humanoid
-// skeleton (no jaw), at rhp::body::Skeleton::default_humanoid()'s rest offsets.
+// The human: one skinned mesh on the 55 VRM 1.0 bones of the default humanoid
+// skeleton, at rhp::body::Skeleton::default_humanoid()'s rest offsets (the jaw
+// at its own hinge, so a speaking avatar's chin swings open).
 #include <optional>
 
 #include "rhp/body/humanoid.h"
@@ -12,6 +13,10 @@ namespace {
 using body::Bone;
 
 enum Material { kSkin, kShirt, kTrousers, kShoes, kEyeWhite, kPupil, kMaterialCount };
+
+// The jaw joint's offset from the head joint (1.54 m): the hinge, level with the
+// head's lower third and at its centre plane.
+constexpr glm::vec3 kJawHinge{0.0f, 0.055f, 0.0f};
 
 class HumanBuilder {
  public:
@@ -44,16 +49,17 @@ class HumanBuilder {
   }
 
  private:
-  // Nodes 0..53 are the joints in bone order, so a node index is also its skin joint index.
+  // Nodes 0..54 are the joints in bone order, so a node index is also its skin joint index.
   void make_skeleton() {
     const body::Skeleton& skeleton = body::Skeleton::default_humanoid();
     for (int b = 0; b < body::kBoneCount; ++b) {
       const auto bone = static_cast<Bone>(b);
-      if (bone == Bone::jaw) continue;
+      // The default skeleton's jaw sits at the chin; a jaw turns about a hinge
+      // below the ears, so the chin swings down and a little back.
+      const glm::vec3 offset = bone == Bone::jaw ? kJawHinge : skeleton.rest_offset[b];
       node_[static_cast<std::size_t>(b)] = static_cast<int>(spec_.nodes.size());
       spec_.skin_joints.push_back(static_cast<int>(spec_.nodes.size()));
-      spec_.nodes.push_back(
-          NodeSpec{std::string(body::vrm_name(bone)), skeleton.rest_offset[b], {}, -1, false});
+      spec_.nodes.push_back(NodeSpec{std::string(body::vrm_name(bone)), offset, {}, -1, false});
       if (std::optional<Bone> p = body::parent(bone)) {
         spec_.nodes[static_cast<std::size_t>(joint(*p))].children.push_back(joint(bone));
       }
@@ -97,6 +103,11 @@ class HumanBuilder {
                         0.15f};
     add_ellipsoid(prim(kSkin), {0.0f, 1.63f, 0.005f}, {0.085f, 0.11f, 0.09f}, 24, along(head));
     add_ellipsoid(prim(kSkin), {0.0f, 1.595f, 0.092f}, {0.012f, 0.02f, 0.015f}, 8, along(head));  // nose
+    // The mouth: a dark cavity on the head, its top edge showing above the chin
+    // as a lip line; the chin (rigid on the jaw) hides the rest until it swings open.
+    add_ellipsoid(prim(kPupil), {0.0f, 1.575f, 0.07f}, {0.032f, 0.018f, 0.02f}, 12, along(head));
+    add_ellipsoid(prim(kSkin), {0.0f, 1.555f, 0.055f}, {0.06f, 0.035f, 0.045f}, 16,
+                  on_joint(joint(Bone::jaw)));
     for (Bone eye : {Bone::left_eye, Bone::right_eye}) {
       const glm::vec3 c = at(eye);
       const WeightFn w = on_joint(joint(eye));

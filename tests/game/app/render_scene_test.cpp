@@ -1,5 +1,6 @@
 // Scenes of the bundled packs as `rhp render` draws them, on Mesa under Xvfb:
-// the posture an action makes shows where it should, and packs look different.
+// the posture an action makes shows where it should, packs look different, and
+// a speaking avatar opens its mouth and shows a speech bubble.
 #include "game/app/render_scene.h"
 
 #include <gtest/gtest.h>
@@ -139,6 +140,85 @@ TEST_F(RenderScenes, FishAndHumanPacksLookDifferent) {
     }
   EXPECT_GT(changed_pixels(human.image, fish.image), 2000);
   EXPECT_GT(orange, 100) << "an anemone fish is orange";
+}
+
+TEST_F(RenderScenes, SpeakingOpensTheFishsAndTheHumansMouthInTheFaceOnly) {
+  struct Case {
+    const char* pack;
+    glm::vec3 face;  // figure frame
+  };
+  for (const Case& c : {Case{"fish", {0.0f, 0.975f, 0.27f}}, Case{"human", {0.0f, 1.57f, 0.09f}}}) {
+    SCOPED_TRACE(c.pack);
+    SceneSpec spec;
+    spec.packs = {c.pack};
+    spec.count = 1;
+    spec.name_tags = false;
+    auto scene = RenderScene::create(spec, *models_, *library_);
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    RenderScene& s = *scene.value();
+    const glm::mat4 place = s.placements()[0];
+    game::render::Camera camera;
+    camera.target = glm::vec3(place * glm::vec4(c.face, 1.0f));
+    camera.eye = glm::vec3(place * glm::vec4(c.face + glm::vec3(0.0f, 0.05f, 0.8f), 1.0f));
+    camera.fov_y_degrees = 25.0f;
+    auto shoot = [&](float mouth) {
+      s.set_speech(0, mouth, "");
+      s.update(spec.ticks);
+      EXPECT_TRUE(renderer_->draw(*context_, s.frame(camera)).ok());
+      return context_->read_pixels();
+    };
+    const Image closed = shoot(0.0f);
+    const Image open = shoot(1.0f);
+    const Image closed_again = shoot(0.0f);
+    EXPECT_EQ(changed_pixels(closed, closed_again), 0) << "closing the mouth again restores the face";
+    const auto face = game::render::to_pixels(camera, 640, 360, camera.target);
+    ASSERT_TRUE(face);
+    // The changed pixels are the mouth's: within a face-sized box round it.
+    int near_mouth = 0, elsewhere = 0;
+    for (int y = 0; y < 360; ++y)
+      for (int x = 0; x < 640; ++x)
+        if (channel_difference(closed, open, x, y) > 30)
+          ++(std::abs(static_cast<float>(x) - face->x) < 160.0f &&
+                     std::abs(static_cast<float>(y) - face->y) < 150.0f
+                 ? near_mouth
+                 : elsewhere);
+    EXPECT_GT(near_mouth, 150);
+    EXPECT_EQ(elsewhere, 0);
+  }
+}
+
+TEST_F(RenderScenes, SpeechBubbleShowsAboveTheHeadUntilCleared) {
+  SceneSpec spec;
+  spec.packs = {"human", "fish"};
+  spec.count = 2;
+  auto scene = RenderScene::create(spec, *models_, *library_);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  RenderScene& s = *scene.value();
+  const auto camera = game::render::overview(spec.scene, s.size());
+  auto shoot = [&] {
+    s.update(spec.ticks);
+    EXPECT_TRUE(renderer_->draw(*context_, s.frame(camera)).ok());
+    return context_->read_pixels();
+  };
+  const Image silent = shoot();
+  s.set_speech(1, 0.0f, "B");
+  EXPECT_EQ(s.frame(camera).avatars[1].bubble, "");  // not before the next update()
+  const Image speaking = shoot();
+  EXPECT_EQ(s.frame(camera).avatars[1].bubble, "B");
+  EXPECT_EQ(s.frame(camera).avatars[0].bubble, "");
+  // Every changed pixel is above the fish's name tag anchor.
+  const auto anchor = game::render::to_pixels(
+      camera, 640, 360, game::render::Renderer::name_tag_anchor(s.frame(camera).avatars[1]));
+  ASSERT_TRUE(anchor);
+  int above = 0, below = 0;
+  for (int y = 0; y < 360; ++y)
+    for (int x = 0; x < 640; ++x)
+      if (channel_difference(silent, speaking, x, y) > 30)
+        ++(static_cast<float>(y) < anchor->y ? above : below);
+  EXPECT_GT(above, 100);
+  EXPECT_EQ(below, 0);
+  s.set_speech(1, 0.0f, "");
+  EXPECT_EQ(changed_pixels(silent, shoot()), 0);
 }
 
 TEST_F(RenderScenes, UnknownActionIsAnError) {

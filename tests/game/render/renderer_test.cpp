@@ -220,6 +220,107 @@ TEST_F(RendererTest, NameTagAppearsAboveTheAvatarsHead) {
   EXPECT_EQ(d.outside, 0);
 }
 
+TEST_F(RendererTest, SpeechBubbleAppearsAboveTheNameTag) {
+  TestAvatar avatar = make_avatar();
+  const Camera cam = front_camera();
+  AvatarDraw speaking[] = {avatar.draw(glm::mat4(1.0f), {0.2f, 0.4f, 1.0f}, "Mr. Blue")};
+  FrameDesc frame = bare(cam, speaking);
+  frame.draw_name_tags = true;
+  const Image tag_only = render(frame);
+  speaking[0].bubble = "This is Mr. Green";
+  const Image with = render(frame);
+  keep(with, "speech_bubble");
+  const auto anchor = to_pixels(cam, kW, kH, Renderer::name_tag_anchor(speaking[0]));
+  ASSERT_TRUE(anchor);
+  // Everything that changed is above the anchor, and above the tag that hangs
+  // from it (11 px of text and 2 × 2.75 px of padding at 360 rows and 4.5 m).
+  const Rect above{static_cast<int>(anchor->x) - 200, 0, static_cast<int>(anchor->x) + 200,
+                   static_cast<int>(anchor->y)};
+  const test::DiffCount d = count_diff(tag_only, with, above);
+  EXPECT_GT(d.inside, 400);
+  EXPECT_EQ(d.outside, 0);
+  int lowest = -1;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x)
+      if (test::differs(tag_only, with, x, y)) lowest = y;
+  EXPECT_LT(static_cast<float>(lowest), anchor->y - 15.0f);
+  // The bubble's fill is light and its text dark: both are there.
+  int light = 0, dark = 0;
+  for (int y = above.y0; y < above.y1; ++y)
+    for (int x = std::max(0, above.x0); x < std::min(kW, above.x1); ++x) {
+      const Rgba p = with.at(x, y);
+      if (p.r > 230 && p.g > 230 && p.b > 220) ++light;
+      if (p.r < 45 && p.g < 45 && p.b < 45) ++dark;  // text, not the background (its blue is 56)
+    }
+  EXPECT_GT(light, 300);
+  EXPECT_GT(dark, 30);
+}
+
+TEST_F(RendererTest, SpeechBubbleWithoutATagSitsOnTheAnchorAndTheFlagTurnsItOff) {
+  TestAvatar avatar = make_avatar();
+  const Camera cam = front_camera();
+  AvatarDraw speaking[] = {avatar.draw(glm::mat4(1.0f))};
+  FrameDesc frame = bare(cam, speaking);
+  const Image silent = render(frame);
+  speaking[0].bubble = "A";
+  frame.draw_bubbles = false;
+  const Image off = render(frame);
+  EXPECT_EQ(count_diff(silent, off, Rect{0, 0, kW, kH}).inside, 0);
+  frame.draw_bubbles = true;
+  const Image on = render(frame);
+  const auto anchor = to_pixels(cam, kW, kH, Renderer::name_tag_anchor(speaking[0]));
+  ASSERT_TRUE(anchor);
+  const test::DiffCount d =
+      count_diff(silent, on,
+                 Rect{static_cast<int>(anchor->x) - 100, 0, static_cast<int>(anchor->x) + 100,
+                      static_cast<int>(anchor->y) + 1});
+  EXPECT_GT(d.inside, 100);
+  EXPECT_EQ(d.outside, 0);
+}
+
+struct WrapCase {
+  const char* text;
+  const char* wrapped;
+  std::size_t lines;
+};
+
+TEST(WrapBubbleText, WrapsAtWordsCutsLongWordsAndEndsOverflowWithDots) {
+  const WrapCase cases[] = {
+      {"", "", 0},
+      {"   \t\n ", "", 0},
+      {"A", "A", 1},
+      {"  This   is\tMr.  Green ", "This is Mr. Green", 1},
+      {"aaaaaaaaaaaaaaaaaaaaaaaaaaaa", "aaaaaaaaaaaaaaaaaaaaaaaaaaaa", 1},  // exactly 28
+      {"This is Mr. Green and that is Mrs. Peacock", "This is Mr. Green and that\nis Mrs. Peacock", 2},
+      {"abcdefghijklmnopqrstuvwxyz0123456789", "abcdefghijklmnopqrstuvwxyz01\n23456789", 2},
+      {"one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen",
+       "one two three four five six\nseven eight nine ten eleven\ntwelve thirteen fourteen...", 3},
+      {"caf\xc3\xa9 \x01ok", "caf?? ?ok", 1},
+  };
+  std::string out;
+  for (const WrapCase& c : cases) {
+    SCOPED_TRACE(c.text);
+    EXPECT_EQ(wrap_bubble_text(c.text, out), c.lines);
+    EXPECT_EQ(out, c.wrapped);
+  }
+}
+
+TEST(WrapBubbleText, KeepsEveryLineWithinTheLimit) {
+  std::string text;
+  for (int i = 0; i < 40; ++i) text += std::string(static_cast<std::size_t>(i % 9 + 1), 'w') + " ";
+  std::string out;
+  EXPECT_EQ(wrap_bubble_text(text, out), kMaxBubbleLines);
+  std::size_t start = 0, lines = 0;
+  while (start <= out.size()) {
+    const std::size_t nl = std::min(out.find('\n', start), out.size());
+    EXPECT_LE(nl - start, kBubbleLineChars);
+    ++lines;
+    start = nl + 1;
+  }
+  EXPECT_EQ(lines, kMaxBubbleLines);
+  EXPECT_EQ(out.substr(out.size() - 3), "...");
+}
+
 TEST_F(RendererTest, FortyAvatarsInTheClassroomAllLandOnScreenInTheOverview) {
   TestAvatar avatar = make_avatar();
   const std::vector<glm::mat4> seats = classroom_placements(40);

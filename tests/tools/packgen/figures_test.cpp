@@ -167,10 +167,6 @@ TEST(HumanFigure, MapsEveryVrmBoneByName) {
   EXPECT_TRUE(map->complete()) << figure::missing_names(*map);
   for (int b = 0; b < body::kBoneCount; ++b) {
     const auto bone = static_cast<Bone>(b);
-    if (bone == Bone::jaw) {
-      EXPECT_EQ((*map)[bone], figure::kNone);
-      continue;
-    }
     ASSERT_NE((*map)[bone], figure::kNone) << body::vrm_name(bone);
     EXPECT_EQ(f.joints()[static_cast<std::size_t>((*map)[bone])].name, body::vrm_name(bone));
   }
@@ -204,6 +200,29 @@ TEST(HumanFigure, StandsInTPoseFacingPlusZAtTheDefaultProportions) {
   EXPECT_GT(rest_position(f, "leftEye").z, rest_position(f, "head").z);  // faces +Z
   EXPECT_GT(rest_position(f, "leftToes").z, rest_position(f, "leftFoot").z);
   EXPECT_NEAR(lowest_y(f), 0.0f, 1e-4f);  // soles on the ground
+}
+
+TEST(HumanFigure, HasAChinOnTheJawHingedBelowTheEars) {
+  const Figure f = load(Avatar::human);
+  const std::int32_t jaw = f.find_joint("jaw");
+  ASSERT_NE(jaw, figure::kNone);
+  EXPECT_EQ(f.joints()[static_cast<std::size_t>(jaw)].parent, f.find_joint("head"));
+  const glm::vec3 hinge = rest_position(f, "jaw");
+  EXPECT_GT(hinge.y, rest_position(f, "head").y);
+  EXPECT_LT(hinge.y, rest_position(f, "leftEye").y);
+  // Skin moves with the jaw alone, all of it in front of and below the hinge
+  // (the chin), so turning the jaw opens the mouth.
+  const std::int32_t skin = material(f, "skin");
+  std::size_t on_jaw = 0;
+  for (const auto& m : f.skinned_meshes()) {
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
+      if (m.joints[v][0] != jaw || m.weights[v].x != 1.0f) continue;
+      EXPECT_EQ(m.material, skin);
+      EXPECT_LT(m.positions[v].y, hinge.y);
+      ++on_jaw;
+    }
+  }
+  EXPECT_GT(on_jaw, 100u);
 }
 
 TEST(HumanFigure, HasWhiteEyesOnTheEyeJoints) {
