@@ -278,13 +278,21 @@ PackReport check_pack(const std::string& folder, const PackContext& context) {
     // A speaking avatar opens its mouth with the jaw bone (AvatarPresenter::set_mouth_open).
     if (pack.map[rhp::body::Bone::jaw] == rhp::figure::kNone)
       report.notes.push_back(manifest_path + ": no jaw bone mapped: the mouth does not move when speaking");
-    for (const auto& mesh : pack.figure->skinned_meshes())
-      for (const auto& name : mesh.morph_targets.names)
-        if (is_mouth_morph(name))
-          // Not driven: the renderer draws no morph targets, so the jaw bone
-          // is the only way the mouth opens.
-          report.notes.push_back(manifest_path + ": mesh \"" + mesh.name + "\" has the mouth blend shape \"" +
-                                 name + "\"; it is not driven (no morph rendering), the jaw bone is");
+    // Not driven: the renderer draws no morph targets, so the jaw bone is the
+    // only way the mouth opens. Said once, however many primitives carry it.
+    std::string mouth_morph;
+    auto find_mouth_morph = [&](const std::string& mesh, const rhp::figure::MorphTargets& targets) {
+      for (const auto& name : targets.names)
+        if (mouth_morph.empty() && is_mouth_morph(name))
+          mouth_morph = "mesh \"" + mesh + "\" has \"" + name + "\"";
+    };
+    for (const auto& mesh : pack.figure->skinned_meshes()) find_mouth_morph(mesh.name, mesh.morph_targets);
+    for (const auto& mesh : pack.figure->rigid_meshes()) find_mouth_morph(mesh.name, mesh.morph_targets);
+    if (!mouth_morph.empty())
+      report.notes.push_back(
+          manifest_path + ": " + mouth_morph +
+          ", a mouth-open blend shape (VRM \"aa\" / 0.x \"A\"); it is not driven (no morph "
+          "rendering), the jaw bone is");
   }
 
   if (!m.motion_model.empty()) {

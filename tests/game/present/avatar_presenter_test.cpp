@@ -4,13 +4,18 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <glm/gtc/quaternion.hpp>
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "../../rhp/figure/test_support.h"
 #include "game/present/avatar_pack.h"
 #include "rhp/behavior/behavior_model.h"
 #include "rhp/motion/motion_model.h"
@@ -186,6 +191,28 @@ TEST(MouthManifest, RefusesBadValuesNamingThePackAndField) {
   EXPECT_THAT(all_problems(R"({"jaw_degrees": 10})"), HasSubstr("packs/fishy/avatar.json: /mouth"));
   EXPECT_THAT(all_problems(R"({"jaw_degrees": 10})"), HasSubstr("jaw_degrees"));
   EXPECT_THAT(all_problems("25"), HasSubstr("packs/fishy/avatar.json: /mouth: must be an object"));
+}
+
+TEST(MouthBlendShape, AVrmAaMorphTargetIsNotedAsNotDriven) {
+  namespace fs = std::filesystem;
+  rhp::figure::test::GltfDoc d = rhp::figure::test::skinned_figure();
+  d.json["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", 0}}, {{"POSITION", 0}}};
+  d.json["meshes"][0]["extras"] = {{"targetNames", {"blink", "aa"}}};
+  const std::vector<std::uint8_t> glb = d.glb();
+  const fs::path dir = fs::temp_directory_path() / ("rhp_mouth_morph_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "avatar.json") << R"({"format": "rhp.avatar", "version": 1, "name": "talker",
+      "figure": "f.glb", "bones": {"hips": "hips", "head": "head"}, "licence": "CC0-1.0",
+      "display_colour": "#ff8000"})";
+  std::ofstream(dir / "f.glb", std::ios::binary)
+      .write(reinterpret_cast<const char*>(glb.data()), static_cast<std::streamsize>(glb.size()));
+  const PackReport report = check_pack(dir.string(), {});
+  fs::remove_all(dir);
+  std::string notes;
+  for (const auto& n : report.notes) notes += n + "\n";
+  EXPECT_THAT(notes, HasSubstr("avatar.json: mesh \"skin_mesh\" has \"aa\", a mouth-open blend shape"));
+  EXPECT_THAT(notes, HasSubstr("it is not driven (no morph rendering), the jaw bone is"));
+  EXPECT_THAT(notes, HasSubstr("avatar.json: no jaw bone mapped: the mouth does not move when speaking"));
 }
 
 }  // namespace
