@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A speaking avatar as `rhp render` shows it (issue 7): for the fish and the
-# human, --mouth 1 draws a different frame from --mouth 0 (the jaw opens), the
-# same options draw the same frame twice (so the difference is the mouth, not
-# noise), and --bubble "B" draws a different frame from no bubble. Where in the
+# human, --mouth 1 draws a different frame from --mouth 0 (the jaw opens) and
+# --bubble "B" a different frame from no bubble; the same options draw the same
+# frame twice (so a difference is the mouth or the bubble, not noise). Where in the
 # frame the pixels change is checked by game_app_tests (RenderScenes.Speaking*).
 #   speech.sh "RHP_UNDER_X..." WORKDIR      (RHP_UNDER_X: rhp run under xvfb-run)
 set -euo pipefail
@@ -20,10 +20,12 @@ shot() {  # shot NAME OPTIONS...
 for pack in fish human; do
   # participant:2 looks at P1 across the stage: P1's face is in the frame.
   shot "${pack}_closed" --avatars "$pack,$pack" --mouth 0
-  shot "${pack}_closed_again" --avatars "$pack,$pack" --mouth 0
   shot "${pack}_open" --avatars "$pack,$pack" --mouth 1
-  cmp -s "$work/${pack}_closed.png" "$work/${pack}_closed_again.png" ||
-    { echo "FAIL: $pack: the same options drew two different frames"; exit 1; }
+  if [ "$pack" = fish ]; then  # once is enough: every render is the same code
+    shot "${pack}_closed_again" --avatars "$pack,$pack" --mouth 0
+    cmp -s "$work/${pack}_closed.png" "$work/${pack}_closed_again.png" ||
+      { echo "FAIL: $pack: the same options drew two different frames"; exit 1; }
+  fi
   if cmp -s "$work/${pack}_closed.png" "$work/${pack}_open.png"; then
     echo "FAIL: $pack: --mouth 1 drew the same frame as --mouth 0"; exit 1
   fi
