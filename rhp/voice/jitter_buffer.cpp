@@ -33,6 +33,10 @@ Expected<JitterBuffer> JitterBuffer::create(const JitterConfig& c) {
   }
   if (!(c.max_voice_behind_ms >= 0.0) || !std::isfinite(c.max_voice_behind_ms))
     return fail(where + "max_voice_behind_ms must be >= 0");
+  if (!(c.min_voice_delay_ms >= 0.0) || !(c.min_voice_delay_ms <= c.max_voice_behind_ms))
+    return fail(where + "min_voice_delay_ms must be within 0..max_voice_behind_ms");
+  if (!(c.realign_ms >= kFrameMs / 2.0) || !std::isfinite(c.realign_ms))
+    return fail(where + "realign_ms must be at least half a frame (10 ms)");
   if (!std::isfinite(c.margin_ms)) return fail(where + "margin_ms must be finite");
   if (c.conceal_frames < 0 || c.conceal_frames > kMaxConcealFrames) {
     return fail(where + "conceal_frames " + std::to_string(c.conceal_frames) + " outside 0.." +
@@ -49,7 +53,7 @@ JitterBuffer::JitterBuffer(const JitterConfig& c, VoiceDecoder decoder)
   lateness_.values.assign(c.window, 0.0);
   offsets_.values.assign(c.window, 0.0);
   scratch_.reserve(c.window);
-  voice_delay_ms_ = std::clamp(config_.margin_ms, 0.0, config_.max_voice_behind_ms);
+  voice_delay_ms_ = std::clamp(config_.margin_ms, config_.min_voice_delay_ms, config_.max_voice_behind_ms);
 }
 
 JitterBuffer::Slot* JitterBuffer::find(std::uint16_t sequence) {
@@ -134,7 +138,8 @@ void JitterBuffer::push(const VoicePacket& p, double presented_tick) {
 bool JitterBuffer::try_start(double presented_tick) {
   // Classic adaptive playout: the delay is chosen between talkspurts only, so
   // a talkspurt is never stretched or squeezed while it plays.
-  voice_delay_ms_ = std::clamp(lateness_p95_ms() + config_.margin_ms, 0.0, config_.max_voice_behind_ms);
+  voice_delay_ms_ = std::clamp(lateness_p95_ms() + config_.margin_ms, config_.min_voice_delay_ms,
+                               config_.max_voice_behind_ms);
   const double delay_ticks = voice_delay_ms_ / config_.tick_ms;
   const double half = 0.5 * kFrameMs / config_.tick_ms;
   // Start with the latest frame that is due, so the first frame is within
@@ -176,7 +181,8 @@ FrameKind JitterBuffer::play_next(double presented_tick, std::span<Sample> out) 
   Slot* s = find(seq);
   double spoken = s != nullptr ? s->spoken_at : last_spoken_at_ + frame_ticks;
   double err = presented_tick - (spoken + delay_ticks);  // > 0: voice behind its aligned time
-  if (err > 2.0 * frame_ticks) {
+  const double realign_ticks = config_.realign_ms / config_.tick_ms;
+  if (err > realign_ticks) {
     // Voice fell behind (the motion delay shrank, or frames came in late):
     // drop frames until the one to play is within half a frame.
     for (std::size_t i = 0; i <= slots_.size() + 2 && err > 0.5 * frame_ticks; ++i) {
@@ -190,7 +196,7 @@ FrameKind JitterBuffer::play_next(double presented_tick, std::span<Sample> out) 
       spoken = s != nullptr ? s->spoken_at : last_spoken_at_ + frame_ticks;
       err = presented_tick - (spoken + delay_ticks);
     }
-  } else if (err < -2.0 * frame_ticks) {
+  } else if (err < -realign_ticks) {
     // Voice ahead (the motion delay grew): hold it back by a frame of silence.
     fill_silence(out);
     return FrameKind::silence;

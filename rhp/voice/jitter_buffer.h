@@ -27,8 +27,15 @@ struct JitterConfig {
   std::size_t capacity = 64;          // frames held (bounded); older ones dropped and counted
   double max_voice_behind_ms = 30.0;  // voice may trail its motion by at most this (the adaptive delay's cap)
   double margin_ms = 5.0;             // added to the lateness p95 when choosing the voice delay
-  std::size_t window = 200;           // frames of lateness / offset history for the percentiles
-  int conceal_frames = 3;             // missing frames concealed before a talkspurt is treated as over
+  // The voice delay never goes under this: aiming inside the IS-191 window
+  // (-15..+45 ms) rather than at its ahead edge leaves room for the
+  // presentation clock's own jitter on both sides.
+  double min_voice_delay_ms = 0.0;
+  // Within a talkspurt, voice this far off its aligned time is re-aligned
+  // (frames skipped when behind, a frame of silence when ahead).
+  double realign_ms = 2.0 * kFrameMs;
+  std::size_t window = 200;  // frames of lateness / offset history for the percentiles
+  int conceal_frames = 3;    // missing frames concealed before a talkspurt is treated as over
 };
 
 // `concealed` counts every concealed frame: losses, refused payloads and the

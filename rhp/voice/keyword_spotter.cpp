@@ -137,7 +137,8 @@ struct KeywordSpotter::Impl {
     utt_samples += static_cast<std::int64_t>(frame.size());
     if (level_dbfs(frame) > vad.threshold_dbfs() && zero_crossing_rate(frame) < kMaxVoicedCrossings)
       ++utt_voiced_frames;
-    if ((!warmed_up || config.second_pass) && utt_audio.size() + frame.size() <= utt_audio.capacity())
+    if ((!warmed_up || config.second_pass || config.batch_cmn) &&
+        utt_audio.size() + frame.size() <= utt_audio.capacity())
       utt_audio.insert(utt_audio.end(), frame.begin(), frame.end());
     return {};
   }
@@ -200,7 +201,15 @@ struct KeywordSpotter::Impl {
       return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     if (static_cast<double>(utt_samples) / kSampleRate < config.min_utterance_s) return {};
     if (utt_voiced_frames < kMinVoicedFrames) return {};
-    if (!warmed_up || config.second_pass) {
+    if (config.batch_cmn) {
+      // The whole utterance again in one call marked full: the model's batch
+      // CMN then normalises it by its own mean, not by what came before.
+      if (ps_start_utt(ps.get()) < 0 ||
+          ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, TRUE) < 0 ||
+          ps_end_utt(ps.get()) < 0)
+        return fail("keyword spotter: the decoder failed on the utterance's batch pass at " + time_text());
+      warmed_up = true;
+    } else if (!warmed_up || config.second_pass) {
       if (config.warm_up_first_utterance || config.second_pass) {
         // The first utterance again once the live CMN has seen it (kWarmUpPasses).
         const int passes = warmed_up ? 1 : kWarmUpPasses;
@@ -500,7 +509,7 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
   impl->history_frames =
       static_cast<std::size_t>(c.vad.onset_frames + std::max(c.vad.pre_roll_frames, kSpotterPreRollFrames));
   impl->history.assign(impl->history_frames * kFrameSamples, 0);
-  if (c.mode == SpotterMode::grammar && (c.warm_up_first_utterance || c.second_pass))
+  if (c.mode == SpotterMode::grammar && (c.warm_up_first_utterance || c.second_pass || c.batch_cmn))
     impl->utt_audio.reserve(static_cast<std::size_t>(kMaxUtteranceSeconds * kSampleRate) +
                             impl->history_frames * kFrameSamples + kFrameSamples);
   return KeywordSpotter(std::move(impl));

@@ -59,6 +59,11 @@ struct SpotterConfig {
   // CMN adapted to it (twice the CPU). Measured: no change on 115 s of
   // espeak-ng A/B/C, so off.
   bool second_pass = false;
+  // Grammar mode: each utterance is decoded once more, whole, with the
+  // model's batch CMN (its own cepstral mean), instead of the live CMN
+  // carried over from earlier utterances. Measured: the live one hears
+  // espeak-ng's "C" after an "A" as "b"; batch hears it as "c".
+  bool batch_cmn = true;
   VadConfig vad = {};
 };
 
