@@ -11,36 +11,12 @@ rm -rf "$work" && mkdir -p "$work"
 cd "$work"
 
 for w in A B C; do espeak-ng -v en-us -s 150 -w "$w.wav" "$w"; done
-# espeak-ng writes 22050 Hz only (and sox is not a dependency): joined with a
-# second of silence each and resampled to 16 kHz with a Hann-windowed sinc
-# (linear interpolation was measured to alias away the "s" of "C").
-python3 - abc.wav A.wav B.wav C.wav <<'PY'
-import math, struct, sys, wave
-HALF = 16
-out = [0] * 8000
-for name in sys.argv[2:]:
-    w = wave.open(name)
-    n, rate = w.getnframes(), w.getframerate()
-    x = struct.unpack('<%dh' % n, w.readframes(n))
-    ratio = rate / 16000
-    fc = 0.94 / ratio
-    for i in range(int(n / ratio)):
-        t = i * ratio
-        c = int(t)
-        acc = 0.0
-        for k in range(max(c - HALF + 1, 0), min(c + HALF + 1, n)):
-            d = t - k
-            sinc = 1.0 if abs(d) < 1e-9 else math.sin(math.pi * fc * d) / (math.pi * fc * d)
-            acc += x[k] * fc * sinc * (0.5 + 0.5 * math.cos(math.pi * d / HALF))
-        out.append(max(-32768, min(32767, int(round(acc)))))
-    out += [0] * 16000
-o = wave.open(sys.argv[1], 'w')
-o.setnchannels(1)
-o.setsampwidth(2)
-o.setframerate(16000)
-o.writeframes(struct.pack('<%dh' % len(out), *out))
-o.close()
-PY
+# espeak-ng writes 22050 Hz only: sox resamples each word to 16 kHz mono and
+# joins them, half a second of silence first and a second after each word.
+sox -q -n -r 16000 -c 1 -b 16 lead.wav trim 0 0.5
+sox -q -n -r 16000 -c 1 -b 16 gap.wav trim 0 1
+for w in A B C; do sox -q "$w.wav" -r 16000 -c 1 -b 16 "$w.16k.wav"; done
+sox -q lead.wav A.16k.wav gap.wav B.16k.wav gap.wav C.16k.wav gap.wav abc.wav
 
 "$rhp" symbolize --audio abc.wav --json > abc.jsonl
 tokens=$(grep -o '"token":"[^"]*"' abc.jsonl | cut -d'"' -f4 | tr '\n' ' ')
