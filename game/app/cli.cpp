@@ -232,6 +232,17 @@ void add_site_options(CLI::App* c, NetOptions* o) {
       "with a window: your body as input, tried in order: camera:SRC[+SRC]@cameras.yaml, vmc:PORT, bvh:FILE");
   c->add_option("--situation", o->play.situation,
                 "the transfer rules' situation your body input is sent under");
+  c->add_option("--voice", o->voice.mode, "voice: open-mic (default), push-to-talk (hold V) or off")
+      ->check(CLI::IsMember({"open-mic", "push-to-talk", "off"}));
+  c->add_option(
+      "--voice-input", o->voice.input,
+      "what you say: device (the microphone), none, or a 16 kHz mono WAV file spoken from the start");
+  c->add_option("--voice-output", o->voice.output,
+                "what you hear: device (the speakers), none, or a WAV file written at the end");
+  c->add_option("--bot-voice", o->voice.bot_voice,
+                "bots speak their words from DIR/<word>.wav, by voice alone (the words are spotted)");
+  c->add_option("--mute", o->voice.mute, "seat(s) whose voice is not played here")->check(CLI::Range(0, 63));
+  c->add_flag("--listen", o->voice.listen, "also spot words in what is heard, and report them at the end");
 }
 
 void add_net_common(CLI::App* c, NetOptions* o) {
@@ -270,6 +281,8 @@ void add_net(CLI::App& app, int& code, AllOptions& all) {
   auto* replay = app.add_subcommand("replay", "play a recorded game again, bit for bit");
   replay->add_option("file", r->path, "the replay file (--record)")->required()->check(CLI::ExistingFile);
   replay->add_flag("--headless", r->headless, "print the transcript only");
+  replay->add_option("--voice-output", r->voice_output,
+                     "write the recorded voices to this WAV, each where its tick is in the game");
   replay->add_option("--view", r->view, "draw the game from this participant's seat");
   replay->add_flag("--checksums", r->checksums, "print the sim checksum every second");
   replay->add_option("--screenshot", r->screenshot, "with a window: write the last frame here");

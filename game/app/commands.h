@@ -107,6 +107,16 @@ struct PlayOptions {
 };
 int run_play(const PlayOptions& o);
 
+// A site's voice (site_voice.h).
+struct VoiceOptions {
+  std::string mode = "open-mic";  // open-mic, push-to-talk, off
+  std::string input = "device";   // device, none, or a WAV file spoken from the start of the game
+  std::string output = "device";  // device, none, or a WAV file of what this site hears
+  std::string bot_voice;          // DIR: bots speak their words from DIR/<word>.wav, and only by voice
+  std::vector<int> mute;          // seats not played here
+  bool listen = false;            // also spot words in what is heard (the voice tests and figures)
+};
+
 // `rhp server`, `rhp host`, `rhp join`: a game across sites (net_command.cpp).
 struct NetOptions {
   PlayOptions play;                     // the game (server, host) and this site's bots
@@ -120,6 +130,7 @@ struct NetOptions {
   std::string name;                     // how this site is named in the host's log
   int retry_seconds = 30;               // join: keep asking for a taken seat this long (a restart)
   int inject_desync_at = -1;            // test hook: diverge this site's sim at this tick
+  VoiceOptions voice;                   // join, host: this site's voice
 };
 int run_server(const NetOptions& o);
 int run_host(const NetOptions& o);
@@ -131,6 +142,7 @@ struct ReplayOptions {
   int view = -1;  // the participant whose view is drawn (-1: the overview)
   bool checksums = false;
   std::string screenshot;
+  std::string voice_output;  // the recorded voices, each at the tick it was spoken on, to this WAV
 };
 int run_replay(const ReplayOptions& o);
 

@@ -79,6 +79,10 @@ void SimWorld::end_replay() {
   replay_.reset();
 }
 
+void SimWorld::record_voice(int seat, std::span<const std::uint8_t> frame) {
+  if (replay_) record_problem(replay_->voice(static_cast<std::uint8_t>(seat), frame));
+}
+
 void SimWorld::record_problem(const Status& st) {
   if (st.ok()) return;
   std::fprintf(stderr, "rhp: the replay stops: %s\n", st.error().message.c_str());
@@ -106,12 +110,15 @@ net::OpenGame SiteGame::opener() {
     }
     if (config_.inject_desync_at >= 0 && !w.seats.empty())
       world_->inject_desync_at(config_.inject_desync_at, w.seats.front());
-    world_->after_tick = [this](std::int32_t) {
+    world_->after_tick = [this](std::int32_t tick) {
+      if (ran) ran(tick, world_->session().last_commands());
       if (site_ == nullptr) return;
       scratch_.clear();
       world_->session().bot_commands(scratch_);
-      for (const auto& c : scratch_)
+      for (const auto& c : scratch_) {
+        if (c.symbol.label == symbol::Label::say && bot_says && bot_says(c.who, c.symbol)) continue;
         site_->submit(static_cast<std::uint8_t>(c.who), encode_command(c.symbol).span());
+      }
     };
     if (config_.transcript != nullptr) {
       // The same first line at every site of the game, so transcripts compare whole.
@@ -219,30 +226,33 @@ long peak_memory_mib() {
 
 std::string stats_line(const net::SiteStats& s, double seconds) {
   const double t = seconds > 0.0 ? seconds : 1.0;
-  char line[400];
-  std::snprintf(line, sizeof line,
-                "net: rtt %d ms (jitter %d), input delay %d ticks, play-out lag %d, ticks behind %d, "
-                "up %.0f B/s, down %.0f B/s, dropped %" PRIu64 ", resyncs %" PRIu64
-                ", command delay median %.0f ms p95 %.0f ms (%zu), peak memory %ld MiB",
-                s.rtt_ms, s.jitter_ms, s.input_delay, s.playout_lag, s.ticks_behind,
-                static_cast<double>(s.bytes_sent) / t, static_cast<double>(s.bytes_received) / t,
-                s.malformed + s.unexpected, s.resyncs, s.command_delay_ms.median, s.command_delay_ms.p95,
-                s.command_delay_ms.samples, peak_memory_mib());
+  char line[512];
+  std::snprintf(
+      line, sizeof line,
+      "net: rtt %d ms (jitter %d), input delay %d ticks, play-out lag %d, ticks behind %d, "
+      "up %.0f B/s, down %.0f B/s, dropped %" PRIu64 ", resyncs %" PRIu64
+      ", command delay median %.0f ms p95 %.0f ms (%zu), peak memory %ld MiB, voice frames sent %" PRIu64
+      ", heard %" PRIu64,
+      s.rtt_ms, s.jitter_ms, s.input_delay, s.playout_lag, s.ticks_behind,
+      static_cast<double>(s.bytes_sent) / t, static_cast<double>(s.bytes_received) / t,
+      s.malformed + s.unexpected, s.resyncs, s.command_delay_ms.median, s.command_delay_ms.p95,
+      s.command_delay_ms.samples, peak_memory_mib(), s.voice_sent, s.voice_received);
   return line;
 }
 
 std::string stats_line(const net::HostStats& s, double seconds) {
   const double t = seconds > 0.0 ? seconds : 1.0;
-  char line[400];
+  char line[512];
   std::snprintf(
       line, sizeof line,
       "net host: %d sites, %d seats, tick %d (closed %d), input delay %d, out %.0f B/s, in %.0f B/s, "
       "dropped %" PRIu64 " (malformed %" PRIu64 ", foreign seat %" PRIu64 ", out of order %" PRIu64
-      "), refused %" PRIu64 ", desyncs %" PRIu64 ", recovered %" PRIu64 ", peak memory %ld MiB",
+      "), refused %" PRIu64 ", desyncs %" PRIu64 ", recovered %" PRIu64
+      ", peak memory %ld MiB, voice relayed %" PRIu64 " (refused %" PRIu64 ")",
       s.sites, s.seats_taken, s.now_tick, s.closed_tick, s.input_delay, static_cast<double>(s.bytes_sent) / t,
       static_cast<double>(s.bytes_received) / t, s.malformed + s.foreign_seat + s.out_of_order + s.unexpected,
       s.malformed, s.foreign_seat, s.out_of_order, s.refused, s.desyncs, s.resyncs_confirmed,
-      peak_memory_mib());
+      peak_memory_mib(), s.voice_relayed, s.voice_refused);
   return line;
 }
 

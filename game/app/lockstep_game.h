@@ -43,6 +43,8 @@ class SimWorld final : public net::World {
   void set_replay(std::unique_ptr<net::ReplayWriter> replay) { replay_ = std::move(replay); }
   // Closes the replay with the last tick and checksum.
   void end_replay();
+  // A voice frame this site sent or heard goes into the replay too.
+  void record_voice(int seat, std::span<const std::uint8_t> frame);
   // Called after every tick: the site's bots, then the window's presentation.
   std::function<void(std::int32_t tick)> after_tick;
   std::function<void(std::int32_t tick)> present;
@@ -94,6 +96,11 @@ class SiteGame {
   void attach(net::LockstepSite& site) { site_ = &site; }
   // Sends one of this site's symbols (the person's) for `seat`.
   void submit(int seat, const symbol::Symbol& s);
+  // A bot's say: true when the site's voice speaks the word instead (the word
+  // then comes back as a say symbol from the site's own keyword spotting).
+  std::function<bool(int seat, const symbol::Symbol& say)> bot_says;
+  // After every tick this site runs, with the commands it ran.
+  std::function<void(std::int32_t tick, const std::vector<game::sim::Command>& ran)> ran;
 
   SimWorld* world() { return world_.get(); }
   // "result: …" and "ticks: N, checksum: X", as `rhp play` ends.
@@ -132,6 +139,16 @@ class WindowGame {
   virtual std::string failure() const { return ""; }
   // A line of network statistics for the HUD ("" for a local game).
   virtual std::string network() const { return ""; }
+  // Voice, in a game across sites: the push-to-talk key, muting everyone but
+  // oneself (a teacher quieting the class), each participant's mouth (0..1),
+  // and how many ticks the avatars are held back so voice keeps up with them.
+  virtual void set_talk_key(bool held) { (void)held; }
+  virtual void toggle_mute_others() {}
+  virtual float mouth(int seat) const {
+    (void)seat;
+    return 0.0f;
+  }
+  virtual double motion_delay_ticks() const { return 0.0; }
 };
 
 struct WindowSettings {

@@ -3,6 +3,8 @@
 // own sim from the host's turn bundles and prints the same transcript as
 // every other site (network statistics go to stderr). `rhp host` is a server
 // and a site in one process, the site connecting to it over loopback UDP.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +12,7 @@
 
 #include "game/app/commands.h"
 #include "game/app/lockstep_game.h"
+#include "game/app/site_voice.h"
 #include "net/enet_transport.h"
 #include "rhp/core/log.h"
 
@@ -102,6 +105,95 @@ struct SiteSide {
   }
 };
 
+// A site's voice, started once its game is open and playing (the words and the
+// participants' names come from the game), with its hooks into the site.
+class VoiceHookup {
+ public:
+  VoiceHookup(const NetOptions& o, SiteSide& s, bool person) : o_(o), s_(s), person_(person) {}
+  ~VoiceHookup() {
+    s_.game->bot_says = nullptr;
+    s_.game->ran = nullptr;
+  }
+  VoiceHookup(const VoiceHookup&) = delete;
+  VoiceHookup& operator=(const VoiceHookup&) = delete;
+
+  void update() {
+    if (voice_ == nullptr && !tried_ && s_.site->phase() == net::LockstepSite::Phase::playing &&
+        s_.game->world() != nullptr)
+      open();
+    if (voice_ != nullptr) voice_->update();
+  }
+  SiteVoice* voice() { return voice_.get(); }
+  const SiteVoice* voice() const { return voice_.get(); }
+  // The tick the avatars are shown at: the last tick run plus the time since,
+  // held back by the motion delay the voice asks for.
+  double presented_tick() const {
+    const double since = static_cast<double>(net::steady_clock_us() - ran_at_us_) / net::kTickUs;
+    const double delay = voice_ != nullptr ? voice_->motion_delay_ms() * net::kTicksPerSecond / 1000.0 : 0.0;
+    return static_cast<double>(ran_tick_) + std::min(since, 1.0) - delay;
+  }
+  // Lines for stderr at the end (and the output WAV written).
+  void finish(double seconds) {
+    if (voice_ != nullptr) std::fputs(voice_->summary(seconds).c_str(), stderr);
+    // The process's CPU, for the voice's cost per participant (against a game with --voice off).
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                       static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e6;
+    std::fprintf(stderr, "cpu: this site used %.2f s of CPU in %.1f s (%.1f %% of one core)\n", cpu, seconds,
+                 seconds > 0 ? 100.0 * cpu / seconds : 0.0);
+    if (voice_ == nullptr) return;
+    if (auto st = voice_->finish(); !st.ok())
+      std::fprintf(stderr, "rhp: voice: %s\n", st.error().message.c_str());
+  }
+
+ private:
+  void open() {
+    tried_ = true;
+    if (o_.voice.mode == "off") return;
+    SimWorld* world = s_.game->world();
+    const auto& sim = world->session().sim();
+    std::vector<std::string> names;
+    for (const auto& p : sim.participants()) names.push_back(p.name);
+    std::vector<int> seats(s_.site->seats().begin(), s_.site->seats().end());
+    const int person_seat = person_ && !seats.empty() ? seats.front() : -1;
+    auto v =
+        SiteVoice::create(o_.voice, *s_.site, sim.scenario_info().words, names, seats, person_seat, stderr);
+    if (!v.ok()) {
+      std::fprintf(stderr, "rhp: voice: %s; the game goes on without voice\n", v.error().message.c_str());
+      return;
+    }
+    voice_ = std::move(v).value();
+    ran_tick_ = world->tick();
+    ran_at_us_ = net::steady_clock_us();
+    SiteVoice* voice = voice_.get();
+    voice->presented_tick = [this] { return presented_tick(); };
+    voice->on_spoken = [this](int seat, const symbol::Symbol& sym) { s_.game->submit(seat, sym); };
+    voice->record = [this](int seat, std::span<const std::uint8_t> frame) {
+      if (SimWorld* w = s_.game->world()) w->record_voice(seat, frame);
+    };
+    if (!o_.voice.bot_voice.empty())
+      s_.game->bot_says = [voice](int seat, const symbol::Symbol& say) {
+        return voice->speak(seat, static_cast<std::uint16_t>(say.param[0]));
+      };
+    s_.game->ran = [this, voice](std::int32_t tick, const std::vector<game::sim::Command>& ran) {
+      ran_tick_ = tick;
+      ran_at_us_ = net::steady_clock_us();
+      for (const auto& c : ran)
+        if (c.symbol.label == symbol::Label::say && c.symbol.edge == symbol::Edge::start)
+          voice->said(c.who, static_cast<std::uint16_t>(c.symbol.param[0]), tick);
+    };
+  }
+
+  const NetOptions& o_;
+  SiteSide& s_;
+  bool person_;
+  bool tried_ = false;
+  std::unique_ptr<SiteVoice> voice_;
+  std::int32_t ran_tick_ = 0;
+  std::int64_t ran_at_us_ = 0;
+};
+
 bool seat_taken(const std::string& reason) { return reason.find(" is taken") != std::string::npos; }
 
 bool have_display() {
@@ -112,8 +204,8 @@ bool have_display() {
 // A site of a game across sites in a window (and, for `rhp host`, the host too).
 class NetWindowGame final : public WindowGame {
  public:
-  NetWindowGame(SiteSide& site, HostSide* host, std::int64_t start_us)
-      : site_(site), host_(host), start_us_(start_us) {}
+  NetWindowGame(const NetOptions& o, SiteSide& site, HostSide* host, std::int64_t start_us)
+      : site_(site), host_(host), start_us_(start_us), voice_(o, site, true) {}
   void update() override {
     if (host_ != nullptr) {
       host_->transport->service(0);
@@ -121,7 +213,28 @@ class NetWindowGame final : public WindowGame {
     }
     site_.transport->service(0);
     site_.site->update();
+    voice_.update();
   }
+  void set_talk_key(bool held) override {
+    if (SiteVoice* v = voice_.voice()) v->set_talk_key(held);
+  }
+  void toggle_mute_others() override {
+    SiteVoice* v = voice_.voice();
+    if (v == nullptr || world() == nullptr) return;
+    muted_others_ = !muted_others_;
+    const int n = static_cast<int>(world()->session().sim().participants().size());
+    for (int seat = 0; seat < n; ++seat)
+      if (seat != local_seat()) v->set_muted(seat, muted_others_);
+  }
+  float mouth(int seat) const override {
+    const SiteVoice* v = voice_.voice();
+    return v != nullptr ? v->mouth(seat) : 0.0f;
+  }
+  double motion_delay_ticks() const override {
+    const SiteVoice* v = voice_.voice();
+    return v != nullptr ? v->motion_delay_ms() * net::kTicksPerSecond / 1000.0 : 0.0;
+  }
+  void finish(double seconds) { voice_.finish(seconds); }
   SimWorld* world() override { return site_.game->world(); }
   int local_seat() const override { return site_.site->seats().empty() ? -1 : site_.site->seats().front(); }
   void submit(const symbol::Symbol& s) override {
@@ -147,6 +260,8 @@ class NetWindowGame final : public WindowGame {
   SiteSide& site_;
   HostSide* host_;
   std::int64_t start_us_;
+  VoiceHookup voice_;
+  bool muted_others_ = false;
 };
 
 // A replay in a window, at the game's own pace, from one participant's seat.
@@ -269,7 +384,7 @@ int run_join(const NetOptions& o) {
     }
     SiteSide& s = side.value();
     if (!o.bot && !o.play.headless && have_display()) {
-      NetWindowGame game(s, nullptr, start);
+      NetWindowGame game(o, s, nullptr, start);
       WindowSettings ws;
       ws.command = "rhp join";
       ws.show_as = o.play.show_as;
@@ -277,15 +392,18 @@ int run_join(const NetOptions& o) {
       ws.inputs = o.play.inputs;
       ws.situation = o.play.situation;
       const int rc = run_window(game, ws, models.value());
+      game.finish(seconds_since(start));
       if (rc != 2) {
         if (s.site->phase() == net::LockstepSite::Phase::finished) s.game->print_result(stdout);
         return rc;
       }
     }
     std::int64_t next_stats = net::steady_clock_us() + 1'000'000;
+    VoiceHookup voice(o, s, !o.bot);
     while (!s.over()) {
       s.transport->service(2);
       s.site->update();
+      voice.update();
       if (o.stats && net::steady_clock_us() >= next_stats) {
         next_stats += 1'000'000;
         std::fprintf(stderr, "%s (%s); %s\n", stats_line(s.site->stats(), seconds_since(start)).c_str(),
@@ -300,6 +418,7 @@ int run_join(const NetOptions& o) {
       }
       s.game->print_result(stdout);
       std::fprintf(stderr, "%s\n", stats_line(s.site->stats(), seconds_since(start)).c_str());
+      voice.finish(seconds_since(start));
       return 0;
     }
     // A restarted site asks for its seat before the host has noticed it gone: ask again.
@@ -333,18 +452,21 @@ int run_host(const NetOptions& o) {
   const std::int64_t start = net::steady_clock_us();
   std::int64_t next_stats = start + 1'000'000;
   if (!o.bot && !o.play.headless && have_display()) {
-    NetWindowGame game(s, &h, start);
+    NetWindowGame game(o, s, &h, start);
     WindowSettings ws;
     ws.command = "rhp host";
     ws.show_as = o.play.show_as;
     ws.screenshot = o.play.screenshot;
     run_window(game, ws, models);
+    game.finish(seconds_since(start));
   }
+  VoiceHookup voice(o, s, !o.bot);
   while (h.running() && !s.over()) {
     h.transport->service(1);
     h.host->update();
     s.transport->service(1);
     s.site->update();
+    voice.update();
     if (o.stats && net::steady_clock_us() >= next_stats) {
       next_stats += 1'000'000;
       std::fprintf(stderr, "%s\n%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str(),
@@ -364,6 +486,7 @@ int run_host(const NetOptions& o) {
   }
   s.game->print_result(stdout);
   std::fprintf(stderr, "%s\n", stats_line(h.host->stats(), seconds_since(start)).c_str());
+  voice.finish(seconds_since(start));
   return 0;
 }
 
@@ -374,6 +497,12 @@ int run_replay(const ReplayOptions& o) {
     std::fprintf(stderr, "rhp replay: %s\n",
                  (!replay.ok() ? replay.error() : models.error()).message.c_str());
     return 1;
+  }
+  if (!o.voice_output.empty()) {
+    if (auto st = write_replay_voice(replay.value(), o.voice_output); !st.ok()) {
+      std::fprintf(stderr, "rhp replay: %s\n", st.error().message.c_str());
+      return 1;
+    }
   }
   if (o.headless || !have_display()) return replay_headless(replay.value(), models.value(), o.checksums);
   auto world = host_world(replay_options(replay.value()), models.value());

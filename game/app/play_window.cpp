@@ -168,6 +168,11 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
   constexpr double kTick = 1.0 / game::sim::kTicksPerSecond;
   std::vector<rhp::symbol::Symbol> symbols;
   std::vector<std::string> last_action(n);
+  // Speech bubbles: the words each participant said, shown for a while.
+  constexpr double kBubbleSeconds = 2.5;
+  std::vector<std::string> bubble(n);
+  std::vector<clock::time_point> bubble_until(n);
+  bool mute_key_was_down = false;
   std::deque<std::string> feedback;
   const std::size_t mental_count = s.behavior().mental_parameters().size();
   std::vector<rhp::Fixed> mental(mental_count);
@@ -182,8 +187,17 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
       for (std::size_t k = 0; k < mental_count; ++k) mental[k] = sim.planner(p).mental(k);
       for (const auto& e : sim.action_events(p)) scene.value()->apply(p, e, mental);
     }
-    for (const auto& c : s.last_commands())
-      if (c.symbol.edge == rhp::symbol::Edge::start) last_action[c.who] = rhp::symbol::to_string(c.symbol);
+    const auto& words = sim.scenario_info().words;
+    for (const auto& c : s.last_commands()) {
+      if (c.symbol.edge != rhp::symbol::Edge::start) continue;
+      last_action[c.who] = rhp::symbol::to_string(c.symbol);
+      const auto token = static_cast<std::size_t>(static_cast<std::uint16_t>(c.symbol.param[0]));
+      if (c.symbol.label == rhp::symbol::Label::say && token < words.size() && c.who < n) {
+        bubble[c.who] = words[token];
+        bubble_until[c.who] =
+            clock::now() + std::chrono::milliseconds(static_cast<int>(kBubbleSeconds * 1000));
+      }
+    }
     for (const auto& e : sim.events()) {
       if (e.kind != game::sim::SimEvent::Kind::feedback) continue;
       feedback.push_back(e.text);
@@ -201,6 +215,11 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     body.poll(symbols);
     if (local >= 0)
       for (const auto& sym : symbols) game.submit(sym);
+    // Voice: V is push-to-talk (with --voice push-to-talk), M mutes everyone but you.
+    game.set_talk_key(input.value().key_down('V'));
+    const bool mute_key = input.value().key_down('M');
+    if (mute_key && !mute_key_was_down) game.toggle_mute_others();
+    mute_key_was_down = mute_key;
     game.update();
     const auto now = clock::now();
     if (game.over() && over_at == clock::time_point::max()) over_at = now;
@@ -210,7 +229,12 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
 
     const double since = std::chrono::duration<double>(now - last_tick_at).count();
     scene.value()->set_screen_text(sim.screen_text());
-    scene.value()->update(sim.tick() + std::min(since / kTick, 1.0));
+    for (std::size_t p = 0; p < n; ++p) {
+      if (now > bubble_until[p]) bubble[p].clear();
+      scene.value()->set_speech(p, game.mouth(static_cast<int>(p)), bubble[p]);
+    }
+    // Held back by the motion delay the voice asks for, so words and gestures arrive together.
+    scene.value()->update(sim.tick() + std::min(since / kTick, 1.0) - game.motion_delay_ticks());
     if (auto st = renderer.value().draw(context.value(), scene.value()->frame(camera)); !st.ok())
       std::fprintf(stderr, "%s: %s\n", cmd, st.error().message.c_str());
 

@@ -113,6 +113,8 @@ GlfwInput::~GlfwInput() {
   glfwSetKeyCallback(state_->window, state_->previous);
 }
 
+bool GlfwInput::key_down(int key) const { return glfwGetKey(state_->window, key) == GLFW_PRESS; }
+
 void GlfwInput::poll(std::vector<rhp::symbol::Symbol>& out, std::vector<DeviceEvent>* devices) {
   State& s = *state_;
   for (int i = 0; i < s.key_count; ++i) s.mapper.on_key(s.keys[static_cast<std::size_t>(i)], out);

@@ -195,6 +195,9 @@ class GlfwInput {
   std::string source() const;
   // Key events lost because the queue was full between two polls.
   int dropped_keys() const;
+  // Whether `key` (a GLFW key code) is held now: for keys that are states, not
+  // gestures (push-to-talk).
+  bool key_down(int key) const;
 
   struct State;  // opaque; public only so the key callback in the .cpp can name it
 

@@ -159,6 +159,11 @@ if(NOT RHP_LIBFUZZER)
   set_tests_properties(e2e.net_desync PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "found, dumped and recovered")
   add_test(NAME e2e.net_intruders COMMAND ${net_dir}/intruders.sh $<TARGET_FILE:rhp> ${net_work}/intruders 7960)
   set_tests_properties(e2e.net_intruders PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "wrong code refused")
+  # Voice across 4 sites: bots speak (espeak-ng) by voice alone through 5 % loss and 100 ms jitter.
+  add_test(NAME e2e.voice_game
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/voice/voice_game.sh $<TARGET_FILE:rhp> $<TARGET_FILE:rhp_netcond>
+                   ${CMAKE_CURRENT_BINARY_DIR}/voice/game 7970 "latency=40,jitter=100,loss=5%")
+  set_tests_properties(e2e.voice_game PROPERTIES TIMEOUT 240 PASS_REGULAR_EXPRESSION "voice game: 4 sites")
 endif()
 
 # `rhp bench net`: a real game over ENet on loopback, 3 sites, bots acting then silent.
