@@ -107,10 +107,18 @@ void LockstepHost::update() {
     log_info("net", "host: the game ends after tick " + std::to_string(end_tick_));
   }
   if (end_tick_ >= 0 && !done_) {
+    // Wait for every site still heard from (it pings until it finishes).
+    // Leaving a fixed grace after the end stranded a site whose last bundles
+    // were stuck behind a few lost retransmissions (seconds at 25 % loss each
+    // way): with the host gone they never came, and the site waited out its
+    // transport's timeout. A silent site has left, its final report lost.
+    const std::int64_t now = clock_();
     bool all = true;
     for (const auto& [peer, site] : sites_)
-      if (site.phase == Site::Phase::playing && !site.reported_final) all = false;
-    if (all || clock_() - end_us_ > config_.end_grace_us) done_ = true;
+      if (site.phase == Site::Phase::playing && !site.reported_final &&
+          now - site.last_heard_us <= config_.end_grace_us)
+        all = false;
+    if (all || now - end_us_ > config_.end_wait_max_us) done_ = true;
   }
 }
 

@@ -54,7 +54,10 @@ struct HostConfig {
   int max_input_delay = 20;
   int idle_bundle_ticks = 3;              // with nothing to send, one bundle per this many ticks
   std::string dump_dir;                   // desync state dumps go here ("": not written)
-  std::int64_t end_grace_us = 5'000'000;  // after the end, wait this long for the sites' last reports
+  std::int64_t end_grace_us = 5'000'000;  // after the end, how long a silent site's last report is waited for
+  // After the end, how long a site still heard from (its last bundles may be
+  // seconds late on a lossy link) is waited for.
+  std::int64_t end_wait_max_us = 30'000'000;
 };
 
 struct HostStats {

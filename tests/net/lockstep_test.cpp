@@ -103,6 +103,61 @@ struct Room {
 
 const std::uint8_t kWave[] = {1, 2, 3};
 
+// The host's end of the network with one site's reliable traffic held back
+// while `holding` is set, in order, then let through: what ENet does to a
+// reliable channel whose next message is lost again and again (head-of-line
+// blocking). Unreliable traffic (pongs) still flows, so the site is heard from.
+class HoldingTransport final : public Transport {
+ public:
+  HoldingTransport(std::unique_ptr<Transport> inner, PeerId held) : inner_(std::move(inner)), held_(held) {}
+  bool send(PeerId peer, Channel channel, std::span<const std::uint8_t> bytes) override {
+    if (peer == held_ && is_reliable(channel) && (holding || !held_back_.empty())) {
+      held_back_.push_back({channel, {bytes.begin(), bytes.end()}});
+      return true;
+    }
+    return inner_->send(peer, channel, bytes);
+  }
+  void service(int timeout_ms) override {
+    if (!holding) {
+      for (const auto& [channel, bytes] : held_back_) inner_->send(held_, channel, bytes);
+      held_back_.clear();
+    }
+    inner_->service(timeout_ms);
+  }
+  bool poll(TransportEvent& out) override { return inner_->poll(out); }
+  void disconnect(PeerId peer) override { inner_->disconnect(peer); }
+  LinkStats link(PeerId peer) const override { return inner_->link(peer); }
+  TransportCounters counters() const override { return inner_->counters(); }
+
+  bool holding = false;
+
+ private:
+  std::unique_ptr<Transport> inner_;
+  PeerId held_;
+  std::vector<std::pair<Channel, std::vector<std::uint8_t>>> held_back_;
+};
+
+// A room of two whose host holds back site 1's reliable traffic on demand.
+struct HeldRoom : Room {
+  HeldRoom() : Room(2) {
+    auto holding = std::make_unique<HoldingTransport>(std::move(host_transport), 2);  // site 1 is peer 2
+    held = holding.get();
+    host_transport = std::move(holding);
+    HostConfig hc;
+    hc.setup = {"chain", 2, 7, 300, {}};
+    hc.fingerprint = fingerprint();
+    host = std::make_unique<LockstepHost>(hc, *host_transport, host_world, clock());
+    add_site(0);
+    add_site(1);
+  }
+  // Steps until the host ends the game; false if it did not within `max_steps`.
+  bool step_to_end(int max_steps = 400) {
+    for (int i = 0; i < max_steps && host->end_tick() < 0; ++i) step();
+    return host->end_tick() >= 0;
+  }
+  HoldingTransport* held = nullptr;
+};
+
 TEST(Lockstep, EverySiteRunsTheSameCommandsOnTheSameTicks) {
   Room room(3);
   for (int s = 0; s < 3; ++s) room.add_site(static_cast<std::int8_t>(s));
@@ -261,6 +316,54 @@ TEST(Lockstep, ADivergedSiteIsDetectedReloadedAndBackInStep) {
   room.step(450);
   ASSERT_TRUE(room.host->done());
   for (auto& s : room.sites) EXPECT_EQ(s->world.checksum(), room.host_world.checksum());
+}
+
+// The CI failure of e2e.net_matrix_b: at 25 % loss each way a site's last
+// bundles can be seconds late; the host left 5 s after the end and the site,
+// still playing, never got them.
+TEST(Lockstep, TheHostWaitsForALateSiteThatIsStillHeardFrom) {
+  HeldRoom room;
+  room.step(200);
+  ASSERT_EQ(room.sites[1]->site->phase(), LockstepSite::Phase::playing);
+  room.held->holding = true;
+  ASSERT_TRUE(room.step_to_end());
+  room.step(10 * kTicksPerSecond);  // twice the old grace
+  EXPECT_FALSE(room.host->done());
+  EXPECT_EQ(room.sites[0]->site->phase(), LockstepSite::Phase::finished);
+  EXPECT_EQ(room.sites[1]->site->phase(), LockstepSite::Phase::playing);
+  EXPECT_LT(room.sites[1]->world.tick(), room.host->end_tick());
+
+  room.held->holding = false;
+  room.step(kTicksPerSecond);
+  EXPECT_EQ(room.sites[1]->site->phase(), LockstepSite::Phase::finished);
+  EXPECT_EQ(room.sites[1]->world.tick(), room.host->end_tick());
+  EXPECT_EQ(room.sites[1]->world.checksum(), room.host_world.checksum());
+  EXPECT_TRUE(room.host->done());
+}
+
+TEST(Lockstep, ASiteThatLeftWithoutItsFinalReportIsNotWaitedFor) {
+  HeldRoom room;
+  room.step(200);
+  ASSERT_TRUE(room.step_to_end());
+  // Site 1 quits at the end before its final report got out: silence, no
+  // disconnect. It is waited for HostConfig::end_grace_us (5 s) after its last ping.
+  room.sites[1]->site.reset();
+  room.step(2 * kTicksPerSecond);
+  EXPECT_FALSE(room.host->done());
+  room.step(4 * kTicksPerSecond);
+  EXPECT_TRUE(room.host->done());
+}
+
+TEST(Lockstep, ASiteHeardFromThatNeverFinishesIsWaitedForOnlyUpToTheGrace) {
+  HeldRoom room;
+  room.step(200);
+  room.held->holding = true;
+  ASSERT_TRUE(room.step_to_end());
+  room.step(29 * kTicksPerSecond);
+  EXPECT_FALSE(room.host->done());
+  room.step(2 * kTicksPerSecond);  // HostConfig::end_wait_max_us is 30 s
+  EXPECT_TRUE(room.host->done());
+  EXPECT_EQ(room.sites[1]->site->phase(), LockstepSite::Phase::playing);
 }
 
 TEST(Lockstep, GarbageFromASiteIsCountedAndTheGameGoesOn) {
