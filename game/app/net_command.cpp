@@ -80,7 +80,8 @@ struct SiteSide {
   static Expected<SiteSide> open(const NetOptions& o, const SiteModels& models, const net::RoomKey& key,
                                  const std::string& host, std::uint16_t port) {
     SiteSide s;
-    auto transport = net::EnetTransport::connect({host, port, key, 10'000});
+    // 30 s to connect: at 25 % loss each way a handshake was measured taking 9 s.
+    auto transport = net::EnetTransport::connect({host, port, key, 30'000});
     if (!transport.ok()) return transport.error();
     s.transport = std::move(transport).value();
     SiteGame::Config gc;

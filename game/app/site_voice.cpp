@@ -204,10 +204,10 @@ SiteVoice::Listener* SiteVoice::listener(int seat) {
   // speech (the adaptive delay then follows a 40 s p95 rather than a 4 s one).
   jc.window = 2000;
   // Aim at the middle of the IS-191 window (+15 ms of its -15..+45), and keep
-  // each talkspurt within 30 ms of that aim: the presentation clock itself
+  // each talkspurt within 25 ms of that aim: the presentation clock itself
   // moves in ticks of 33 ms, so tighter would chop words.
   jc.min_voice_delay_ms = 15.0;
-  jc.realign_ms = 30.0;
+  jc.realign_ms = 25.0;
   auto buffer = voice::JitterBuffer::create(jc);
   if (!buffer.ok()) return nullptr;
   auto l = std::make_unique<Listener>(seat, std::move(buffer).value());

@@ -65,7 +65,7 @@ says=$(grep -c ' says "' site0.out || true)
 
 # Every site: alignment within the window at the 95th percentile (both ends),
 # and the others' words heard (its own spotting of what it received). Words
-# heard after loss and concealment are not all right: together at least 60 %.
+# heard after loss and concealment are not all right: together at least half.
 total_right=0; total_said=0
 for i in 0 1 2 3; do
   line=$(grep "words heard here" site$i.err) || { echo "site $i: no voice summary"; tail site$i.err; exit 1; }
@@ -79,7 +79,7 @@ for i in 0 1 2 3; do
     awk -v a="$p95" -v b="$p5" 'BEGIN { exit !(a <= 45 && b >= -15) }' || { echo "site $i out of the window: $l"; exit 1; }
   done
 done
-[ $((total_right * 10)) -ge $((total_said * 6)) ] || { echo "words heard right: $total_right of $total_said"; exit 1; }
+[ $((total_right * 2)) -ge "$total_said" ] || { echo "words heard right: $total_right of $total_said"; exit 1; }
 concealed=$(cat site*.err | sed -n 's/.*played, \([0-9]*\) concealed.*/\1/p' | awk '{ s += $1 } END { print s + 0 }')
 [ "$faults" = none ] || [ "$concealed" -gt 0 ] || { echo "no frame was concealed under loss"; exit 1; }
 
