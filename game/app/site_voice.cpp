@@ -353,8 +353,9 @@ std::string SiteVoice::summary(double seconds) const {
     std::vector<Said> said = said_;
     std::size_t right = 0, wrong = 0;
     std::vector<double> delays;
-    for (const auto& [seat, l] : listeners_)
+    for (const auto& [listened, l] : listeners_)
       for (const auto& h : l->heard) {
+        const int seat = listened;  // a structured binding cannot be captured before C++20's clang 16
         auto it = std::find_if(said.begin(), said.end(), [&](const Said& x) {
           return !x.matched && x.seat == seat && x.token == h.token &&
                  std::abs(x.at_tick - h.at_tick) <= kMatchTicks;

@@ -9,21 +9,10 @@
 set -eu
 rhp=$1; netcond=$2; dir=$3; port=$4; faults=$5; sites=$6; max_rss=$7; site_options=$8
 shift 8
+here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"
-pids=""
-cleanup() { for p in $pids; do kill "$p" 2>/dev/null || true; done; }
-trap cleanup EXIT
-
-"$rhp" server --port "$port" --room test-room --players "$sites" "$@" >server.out 2>server.err &
-server=$!
-pids="$server"
-target=$port
-if [ "$faults" != none ]; then
-  target=$((port + 1))
-  "$netcond" --listen "$target" --to "127.0.0.1:$port" --faults "$faults" --seed 7 2>netcond.err &
-  pids="$pids $!"
-fi
-sleep 0.5
+. "$here/game_lib.sh"
+start_server test-room "$sites" 7 "$@"
 i=0
 site_pids=""
 while [ $i -lt "$sites" ]; do
@@ -33,15 +22,8 @@ while [ $i -lt "$sites" ]; do
   site_pids="$site_pids $!"
   i=$((i + 1))
 done
-pids="$pids $site_pids"
-failed=0
-for p in $site_pids; do wait "$p" || failed=1; done
-# A site that failed leaves the server waiting in its lobby: stop it.
-[ $failed -eq 0 ] || kill "$server" 2>/dev/null || true
-wait "$server" || failed=1
-if [ $failed -ne 0 ]; then
-  echo "a process failed:"; tail -n 5 ./*.err; exit 1
-fi
+# shellcheck disable=SC2086
+wait_game $site_pids
 first=$(md5sum <site0.out | cut -d' ' -f1)
 i=0
 while [ $i -lt "$sites" ]; do

@@ -10,10 +10,9 @@
 #   voice_game.sh RHP NETCOND DIR PORT FAULTS
 set -eu
 rhp=$1; netcond=$2; dir=$3; port=$4; faults=$5
+here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"
-pids=""
-cleanup() { for p in $pids; do kill "$p" 2>/dev/null || true; done; }
-trap cleanup EXIT
+. "$here/../net/game_lib.sh"
 
 # Each site's bot has its own voice: espeak-ng at 22050 Hz, resampled to RHP's 16 kHz mono.
 voices="en-us en en+f3 en-us+m3"
@@ -28,17 +27,7 @@ for v in $voices; do
   i=$((i + 1))
 done
 
-"$rhp" server --port "$port" --room voice-room --players 4 --scenario pointing --seed 5 --max-seconds 45 \
-  >server.out 2>server.err &
-server=$!
-pids="$server"
-target=$port
-if [ "$faults" != none ]; then
-  target=$((port + 1))
-  "$netcond" --listen "$target" --to "127.0.0.1:$port" --faults "$faults" --seed 11 2>netcond.err &
-  pids="$pids $!"
-fi
-sleep 0.5
+start_server voice-room 4 11 --scenario pointing --seed 5 --max-seconds 45
 site_pids=""
 i=0
 while [ $i -lt 4 ]; do
@@ -48,12 +37,8 @@ while [ $i -lt 4 ]; do
   site_pids="$site_pids $!"
   i=$((i + 1))
 done
-pids="$pids $site_pids"
-failed=0
-for p in $site_pids; do wait "$p" || failed=1; done
-[ $failed -eq 0 ] || kill "$server" 2>/dev/null || true
-wait "$server" || failed=1
-if [ $failed -ne 0 ]; then echo "a process failed:"; tail -n 8 ./*.err; exit 1; fi
+# shellcheck disable=SC2086
+wait_game $site_pids
 
 for i in 1 2 3; do
   cmp -s site0.out site$i.out || { echo "site $i's transcript differs:"; diff site0.out site$i.out | head; exit 1; }
