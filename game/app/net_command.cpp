@@ -269,10 +269,34 @@ class NetWindowGame final : public WindowGame {
 class ReplayWindowGame final : public WindowGame {
  public:
   ReplayWindowGame(const net::Replay& replay, std::unique_ptr<SimWorld> world, int view)
-      : replay_(replay), world_(std::move(world)), view_(view), start_us_(net::steady_clock_us()) {}
+      : replay_(replay), world_(std::move(world)), view_(view), start_us_(net::steady_clock_us()) {
+    // The recorded voices, as one track from tick 0, played in step with the ticks.
+    if (replay_.voice.empty()) return;
+    auto track = render_replay_voice(replay_);
+    auto audio =
+        track.ok() ? AudioDevice::open(false, true) : Expected<std::unique_ptr<AudioDevice>>(track.error());
+    if (!audio.ok()) {
+      std::fprintf(stderr, "rhp replay: the recorded voices are not played: %s\n",
+                   audio.error().message.c_str());
+      return;
+    }
+    voice_track_ = std::move(track).value();
+    audio_ = std::move(audio).value();
+  }
   void update() override {
-    const auto due = static_cast<std::int32_t>((net::steady_clock_us() - start_us_) / net::kTickUs);
+    const std::int64_t elapsed_us = net::steady_clock_us() - start_us_;
+    const auto due = static_cast<std::int32_t>(elapsed_us / net::kTickUs);
     while (!over() && played_ < due) step();
+    if (audio_ != nullptr && !over()) {
+      // Keep the device a few frames ahead of the replay's clock; its own latency is the rest.
+      const auto until =
+          std::min(voice_track_.size(),
+                   static_cast<std::size_t>((elapsed_us + kVoiceLeadUs) * voice::kSampleRate / 1'000'000));
+      if (until > voice_at_) {
+        audio_->write(std::span<const voice::Sample>(voice_track_).subspan(voice_at_, until - voice_at_));
+        voice_at_ = until;
+      }
+    }
   }
   SimWorld* world() override { return world_.get(); }
   int local_seat() const override { return -1; }
@@ -316,6 +340,10 @@ class ReplayWindowGame final : public WindowGame {
   bool loaded_ = false;
   std::vector<net::TurnCommand> tick_;
   std::string failure_;
+  static constexpr std::int64_t kVoiceLeadUs = 60'000;
+  std::vector<voice::Sample> voice_track_;
+  std::unique_ptr<AudioDevice> audio_;
+  std::size_t voice_at_ = 0;
 };
 
 }  // namespace

@@ -400,17 +400,17 @@ Status SiteVoice::finish() {
   return voice::write_wav(options_.output, output_wav_);
 }
 
-Status write_replay_voice(const net::Replay& replay, const std::string& path) {
+Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& replay) {
   std::map<int, voice::VoiceDecoder> decoders;
   // (seat, sequence, tick): a frame recorded twice plays once (the tick tells a wrapped sequence apart).
   std::set<std::tuple<int, std::uint16_t, std::int32_t>> seen;
   std::vector<voice::Sample> out, frame(voice::kFrameSamples);
   voice::VoicePacket packet;
-  std::size_t decoded = 0, refused = 0;
+  std::size_t decoded = 0, skipped = 0;
   for (const auto& v : replay.voice) {
     if (!voice::decode_voice_packet(v.frame, packet).ok() ||
         !seen.insert({v.seat, packet.sequence, packet.tick}).second) {
-      ++refused;
+      ++skipped;
       continue;
     }
     auto it = decoders.find(v.seat);
@@ -420,7 +420,7 @@ Status write_replay_voice(const net::Replay& replay, const std::string& path) {
       it = decoders.emplace(v.seat, std::move(d).value()).first;
     }
     if (!it->second.decode(packet.opus, frame).ok()) {
-      ++refused;
+      ++skipped;
       continue;
     }
     const auto at = static_cast<std::size_t>(
@@ -431,9 +431,15 @@ Status write_replay_voice(const net::Replay& replay, const std::string& path) {
       out[at + i] = static_cast<voice::Sample>(std::clamp(out[at + i] + frame[i], -32768, 32767));
     ++decoded;
   }
-  if (decoded == 0 && refused > 0)
-    return fail("the replay's " + std::to_string(refused) + " voice frames do not decode");
-  return voice::write_wav(path, out);
+  if (decoded == 0 && skipped > 0)
+    return fail("the replay's " + std::to_string(skipped) + " voice frames do not decode");
+  return out;
+}
+
+Status write_replay_voice(const net::Replay& replay, const std::string& path) {
+  auto track = render_replay_voice(replay);
+  if (!track.ok()) return track.error();
+  return voice::write_wav(path, track.value());
 }
 
 }  // namespace rhp::app

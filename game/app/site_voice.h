@@ -122,7 +122,8 @@ class SiteVoice {
 // The voices of a replay, each frame decoded and placed at the tick it was
 // spoken on (so words land with the gestures the transcript shows), mixed
 // into one 16 kHz WAV. Frames that do not decode are skipped and counted in
-// the error only when none does.
+// the error only when none does. The track starts at tick 0.
+Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& replay);
 Status write_replay_voice(const net::Replay& replay, const std::string& path);
 
 }  // namespace rhp::app
