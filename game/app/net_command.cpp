@@ -5,6 +5,7 @@
 // and a site in one process, the site connecting to it over loopback UDP.
 #include <sys/resource.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -112,6 +113,7 @@ class VoiceHookup {
  public:
   VoiceHookup(const NetOptions& o, SiteSide& s, bool person) : o_(o), s_(s), person_(person) {}
   ~VoiceHookup() {
+    if (opening_.joinable()) opening_.join();
     s_.game->bot_says = nullptr;
     s_.game->ran = nullptr;
   }
@@ -119,9 +121,14 @@ class VoiceHookup {
   VoiceHookup& operator=(const VoiceHookup&) = delete;
 
   void update() {
-    if (voice_ == nullptr && !tried_ && s_.site->phase() == net::LockstepSite::Phase::playing &&
-        s_.game->world() != nullptr)
+    const auto phase = s_.site->phase();
+    if (!tried_ && s_.game->world() != nullptr &&
+        (phase == net::LockstepSite::Phase::waiting || phase == net::LockstepSite::Phase::playing))
       open();
+    if (opening_.joinable() && opened_.load()) {
+      opening_.join();
+      install(std::move(result_));
+    }
     if (voice_ != nullptr) voice_->update();
   }
   SiteVoice* voice() { return voice_.get(); }
@@ -158,8 +165,18 @@ class VoiceHookup {
     for (const auto& p : sim.participants()) names.push_back(p.name);
     std::vector<int> seats(s_.site->seats().begin(), s_.site->seats().end());
     const int person_seat = person_ && !seats.empty() ? seats.front() : -1;
-    auto v =
-        SiteVoice::create(o_.voice, *s_.site, sim.scenario_info().words, names, seats, person_seat, stderr);
+    // Loading a recogniser per participant takes a second or more: on a thread
+    // of its own, so the site keeps running ticks meanwhile (a bot's word said
+    // before it is ready goes as a plain command).
+    opening_ = std::thread([this, o = o_.voice, site = s_.site.get(), words = sim.scenario_info().words,
+                            names, seats, person_seat] {
+      result_ = SiteVoice::create(o, *site, words, names, seats, person_seat, stderr);
+      opened_ = true;
+    });
+  }
+
+  void install(Expected<std::unique_ptr<SiteVoice>> v) {
+    SimWorld* world = s_.game->world();
     if (!v.ok()) {
       std::fprintf(stderr, "rhp: voice: %s; the game goes on without voice\n", v.error().message.c_str());
       return;
@@ -190,6 +207,10 @@ class VoiceHookup {
   SiteSide& s_;
   bool person_;
   bool tried_ = false;
+  // The voice being opened on its own thread; result_ is the worker's until opened_.
+  std::thread opening_;
+  std::atomic<bool> opened_ = false;
+  Expected<std::unique_ptr<SiteVoice>> result_ = fail("not opened");
   std::unique_ptr<SiteVoice> voice_;
   std::int32_t ran_tick_ = 0;
   std::int64_t ran_at_us_ = 0;

@@ -272,7 +272,10 @@ void SiteVoice::capture_frame(std::int64_t now_us) {
 
 void SiteVoice::playback_frame(std::int64_t now_us) {
   const double latency_ms = device_ != nullptr ? device_->output_latency_ms() : 0.0;
-  const double shown = (presented_tick ? presented_tick() : 0.0) + latency_ms / kTickMs;
+  // The tick shown when this frame is due (the loop may run a little after
+  // it), plus the time its samples take to reach the speaker.
+  const double late_ms = static_cast<double>(net::steady_clock_us() - now_us) / 1000.0;
+  const double shown = (presented_tick ? presented_tick() : 0.0) + (latency_ms - late_ms) / kTickMs;
   std::fill(mix_.begin(), mix_.end(), voice::Sample{0});
   double worst_lateness = 0.0;
   for (auto& [seat, l] : listeners_) {
@@ -298,9 +301,12 @@ void SiteVoice::playback_frame(std::int64_t now_us) {
 }
 
 void SiteVoice::update() {
-  if (site_->phase() != net::LockstepSite::Phase::playing) return;
-  receive();
   const std::int64_t now = net::steady_clock_us();
+  if (site_->phase() != net::LockstepSite::Phase::playing) {
+    next_frame_us_ = now;  // the audio clock starts with the game
+    return;
+  }
+  receive();
   if (now - next_frame_us_ > kMaxCatchUpUs) {
     const std::int64_t missed = (now - next_frame_us_) / kFrameUs;
     frames_skipped_ += static_cast<std::uint64_t>(missed);

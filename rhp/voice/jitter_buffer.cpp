@@ -181,8 +181,14 @@ FrameKind JitterBuffer::play_next(double presented_tick, std::span<Sample> out) 
   Slot* s = find(seq);
   double spoken = s != nullptr ? s->spoken_at : last_spoken_at_ + frame_ticks;
   double err = presented_tick - (spoken + delay_ticks);  // > 0: voice behind its aligned time
-  const double realign_ticks = config_.realign_ms / config_.tick_ms;
-  if (err > realign_ticks) {
+  // err is the offset minus the voice delay: keep the offset inside the window.
+  const double behind_ms = std::max(
+      kFrameMs / 2.0,
+      std::min(config_.realign_ms, config_.window_behind_ms - config_.window_guard_ms - voice_delay_ms_));
+  const double ahead_ms = std::max(
+      kFrameMs / 2.0,
+      std::min(config_.realign_ms, config_.window_ahead_ms - config_.window_guard_ms + voice_delay_ms_));
+  if (err > behind_ms / config_.tick_ms) {
     // Voice fell behind (the motion delay shrank, or frames came in late):
     // drop frames until the one to play is within half a frame.
     for (std::size_t i = 0; i <= slots_.size() + 2 && err > 0.5 * frame_ticks; ++i) {
@@ -196,7 +202,7 @@ FrameKind JitterBuffer::play_next(double presented_tick, std::span<Sample> out) 
       spoken = s != nullptr ? s->spoken_at : last_spoken_at_ + frame_ticks;
       err = presented_tick - (spoken + delay_ticks);
     }
-  } else if (err < -realign_ticks) {
+  } else if (err < -ahead_ms / config_.tick_ms) {
     // Voice ahead (the motion delay grew): hold it back by a frame of silence.
     fill_silence(out);
     return FrameKind::silence;

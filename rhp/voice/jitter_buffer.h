@@ -32,8 +32,13 @@ struct JitterConfig {
   // presentation clock's own jitter on both sides.
   double min_voice_delay_ms = 0.0;
   // Within a talkspurt, voice this far off its aligned time is re-aligned
-  // (frames skipped when behind, a frame of silence when ahead).
+  // (frames skipped when behind, a frame of silence when ahead) ...
   double realign_ms = 2.0 * kFrameMs;
+  // ... and sooner when it would otherwise leave the window voice may be
+  // ahead of / behind its motion (ATSC IS-191: 15 / 45 ms), less a guard.
+  double window_ahead_ms = 15.0;
+  double window_behind_ms = 45.0;
+  double window_guard_ms = 5.0;
   std::size_t window = 200;  // frames of lateness / offset history for the percentiles
   int conceal_frames = 3;    // missing frames concealed before a talkspurt is treated as over
 };

@@ -11,7 +11,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <set>
 
 #ifndef RHP_POCKETSPHINX_MODEL
 #define RHP_POCKETSPHINX_MODEL "/usr/share/pocketsphinx/model/en-us"
@@ -38,6 +40,28 @@ double zero_crossing_rate(std::span<const Sample> frame) {
   std::size_t n = 0;
   for (std::size_t i = 1; i < frame.size(); ++i) n += (frame[i - 1] < 0) != (frame[i] < 0) ? 1 : 0;
   return static_cast<double>(n) / static_cast<double>(frame.size());
+}
+
+// Writes the lines of `dict` whose word (before any "(2)") is in `words` to a
+// new temporary file; its path. The caller removes it.
+Expected<std::string> dictionary_subset(const std::string& dict, const std::set<std::string>& words) {
+  std::ifstream in(dict);
+  if (!in) return fail("keyword spotter: cannot read the dictionary " + dict);
+  std::string path = (std::filesystem::temp_directory_path() / "rhp-spotter-XXXXXX").string();
+  const int fd = mkstemp(path.data());
+  if (fd < 0) return fail("keyword spotter: cannot create a temporary dictionary in " + path);
+  close(fd);
+  std::ofstream out(path, std::ios::trunc);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::size_t end = line.find_first_of(" \t(");
+    if (end != std::string::npos && words.contains(line.substr(0, end))) out << line << '\n';
+  }
+  if (!out) {
+    std::filesystem::remove(path);
+    return fail("keyword spotter: cannot write the temporary dictionary " + path);
+  }
+  return path;
 }
 
 // One word of a phrase: a literal or (empty) the "{X}" name slot.
@@ -374,16 +398,31 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
     if (!std::filesystem::exists(path, ec))
       return fail("keyword spotter: pocketsphinx-en-us not installed? no " + path);
   }
+  // The decoder is given only the dictionary lines of the words it can hear:
+  // loading all 134 000 words of cmudict took most of a spotter's start (and
+  // a site starts one per participant as its game begins).
+  std::set<std::string> needed(c.garbage_words.begin(), c.garbage_words.end());
+  for (const auto* list : {&phrases, &names})
+    for (const std::string& text : *list)
+      for (const std::string& w : normalise(text))
+        if (!w.empty()) needed.insert(w);
+  auto small_dict = dictionary_subset(dict, needed);
+  if (!small_dict.ok()) return small_dict.error();
   auto impl = std::make_unique<Impl>(c);
   // PocketSphinx logs every step on stderr; -logfn sends it nowhere. Its own
   // silence removal is off: the VAD cuts utterances, and removed frames would
   // shift the word times. Dither: digital silence (synthesised speech, muted
   // microphones) has log(0) energies that wreck the live CMN — measured: without
   // it every utterance after the first decodes as "a a a".
-  cmd_ln_t* config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(),
-                                 "-logfn", "/dev/null", "-dither", "yes", nullptr);
-  if (!config) return fail("keyword spotter: PocketSphinx refused its configuration (model " + dir + ")");
+  cmd_ln_t* config =
+      cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", small_dict.value().c_str(),
+                  "-logfn", "/dev/null", "-dither", "yes", nullptr);
+  if (!config) {
+    std::filesystem::remove(small_dict.value());
+    return fail("keyword spotter: PocketSphinx refused its configuration (model " + dir + ")");
+  }
   impl->ps.reset(ps_init(config));
+  std::filesystem::remove(small_dict.value());  // read by ps_init
   // ps_init keeps its own reference (measured under LeakSanitizer: without
   // this free, one configuration leaks per spotter).
   cmd_ln_free_r(config);
