@@ -151,7 +151,8 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
   // recogniser takes a moment to load, and the first word should not wait for it.
   if (!off)
     for (int seat = 0; seat < participants; ++seat)
-      if (std::find(local_seats.begin(), local_seats.end(), seat) == local_seats.end())
+      if (std::find(local_seats.begin(), local_seats.end(), seat) == local_seats.end() &&
+          !v->muted_[static_cast<std::size_t>(seat)])
         (void)v->listener(seat);
   v->frame_.resize(voice::kFrameSamples);
   v->mix_.resize(voice::kFrameSamples);

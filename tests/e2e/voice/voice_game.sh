@@ -31,9 +31,10 @@ start_server voice-room 4 11 --scenario pointing --seed 5 --max-seconds 45
 site_pids=""
 i=0
 while [ $i -lt 4 ]; do
-  record=""; [ $i = 0 ] && record="--record game.rhpreplay"
+  # Site 0 records the game; site 1 mutes seat 3 (a teacher quieting one of the class).
+  extra=""; [ $i = 0 ] && extra="--record game.rhpreplay"; [ $i = 1 ] && extra="--mute 3"
   "$rhp" join "127.0.0.1:$target" --room voice-room --seat $i --bot --bot-errors 0 --stats \
-    --bot-voice "clips$i" --voice-output "heard$i.wav" --listen $record >site$i.out 2>site$i.err &
+    --bot-voice "clips$i" --voice-output "heard$i.wav" --listen $extra >site$i.out 2>site$i.err &
   site_pids="$site_pids $!"
   i=$((i + 1))
 done
@@ -65,6 +66,9 @@ for i in 0 1 2 3; do
   done
 done
 [ $((total_right * 2)) -ge "$total_said" ] || { echo "words heard right: $total_right of $total_said"; exit 1; }
+# The muted seat is heard nowhere at site 1, and said so.
+grep -q "frames of muted seats not played" site1.err || { echo "site 1 played its muted seat"; exit 1; }
+if grep -q "voice: heard seat 3:" site1.err; then echo "site 1 heard muted seat 3"; exit 1; fi
 concealed=$(cat site*.err | sed -n 's/.*played, \([0-9]*\) concealed.*/\1/p' | awk '{ s += $1 } END { print s + 0 }')
 [ "$faults" = none ] || [ "$concealed" -gt 0 ] || { echo "no frame was concealed under loss"; exit 1; }
 
