@@ -136,6 +136,14 @@ struct KeywordSpotter::Impl {
   int utt_voiced_frames = 0;
 
   explicit Impl(const SpotterConfig& c) : config(c), vad(c.vad) {}
+  // An utterance still open when the spotter goes (a game ending mid-word)
+  // is ended first: ps_free does not free an open utterance's search state
+  // (LeakSanitizer found 48 bytes from sphinxbase in such a site).
+  ~Impl() {
+    if (in_utt && ps) ps_end_utt(ps.get());
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   double now_s() const { return static_cast<double>(frames_fed) * kFrameMs / 1000.0; }
 

@@ -188,6 +188,22 @@ TEST(KeywordSpotter, RefusesAPlaceholderWithoutNamesAndEmptyPhrases) {
   EXPECT_THAT(b.error().message, HasSubstr("phrase \"?!\" has no words"));
 }
 
+// A game can end mid-word: the spotter goes with an utterance open. Under
+// LeakSanitizer (the asan build) this test fails if that leaks the decoder's
+// search state; in other builds it shows the word is simply not decided.
+TEST(KeywordSpotter, GoingAwayMidWordDecidesNothingAndFreesTheUtterance) {
+  std::vector<SpottedWord> out;
+  {
+    KeywordSpotter s = make(kPointing);
+    std::vector<Sample> audio = silence(0.5);
+    std::vector<Sample> word = speak("B");
+    word.resize(word.size() / 2);  // cut inside the word
+    append(audio, word);
+    ASSERT_TRUE(s.process(audio, out).ok());
+  }
+  EXPECT_TRUE(out.empty());
+}
+
 TEST(KeywordSpotter, GarbageAudioIsNoErrorAndOddChunkSizesWork) {
   KeywordSpotter s = make(kPointing);
   std::vector<Sample> audio = noise(2.0, -3.0, 9);  // near full-scale noise, clipped
