@@ -122,7 +122,8 @@ Expected<Accuracy> run_rig(const LoopFrames& f, int cameras) {
 }
 
 // Median delay from each scripted pointing's start to the first start edge
-// naming its target; counts the pointing starts that named anyone else.
+// naming its target; counts the pointing starts that named anyone else. Only
+// gestures that end inside the rendered frames count.
 struct PointingDelay {
   std::vector<double> delays_s;
   int found = 0, gestures = 0, wrong = 0;
@@ -135,8 +136,9 @@ PointingDelay pointing_delay(const LoopFrames& f, const std::vector<body::BodyFr
   std::vector<symbol::Recognized> edges;
   for (const body::BodyFrame& b : frames) sym.on_frame(b, edges);
   PointingDelay d;
+  const double rendered_s = static_cast<double>(frames.size()) / f.fps;
   for (const ScriptedGesture& g : f.script) {
-    if (g.action != "pointing" || !g.target) continue;
+    if (g.action != "pointing" || !g.target || g.end_s > rendered_s) continue;
     ++d.gestures;
     for (const symbol::Recognized& r : edges) {
       const double t = static_cast<double>(r.timestamp_us) * 1e-6;
@@ -212,6 +214,9 @@ int run_capture_bench(const CaptureBenchOptions& o) {
   }
   const PointingDelay early = pointing_delay(f, acc3.value().frames, true);
   const PointingDelay late = pointing_delay(f, acc3.value().frames, false);
+  // The same on the figure's own joints: what recognition costs without the rig.
+  const PointingDelay early_truth = pointing_delay(f, f.truth, true);
+  const PointingDelay late_truth = pointing_delay(f, f.truth, false);
   const double fps1 = n1 / t1, fps2 = n2 / t2;
   const double floor_ms = nb / 1e3;
   if (o.json) {
@@ -222,12 +227,15 @@ int run_capture_bench(const CaptureBenchOptions& o) {
         "\"error_p95_m_2cams\":%.4f,\"solved_error_mean_m\":%.4f,\"solved_error_p95_m\":%.4f,"
         "\"pointing_found\":%d,\"pointing_gestures\":%d,\"pointing_wrong_early\":%d,\"pointing_wrong_late\":%"
         "d,"
-        "\"pointing_delay_median_s_early\":%.3f,\"pointing_delay_median_s_late\":%.3f}\n",
+        "\"pointing_delay_median_s_early\":%.3f,\"pointing_delay_median_s_late\":%.3f,"
+        "\"truth_pointing_found\":%d,\"truth_pointing_delay_median_s_early\":%.3f,"
+        "\"truth_pointing_delay_median_s_late\":%.3f}\n",
         f.width, f.height, f.images.size(), fps1, fps2, 1e3 / fps2 / 2.0, floor_ms,
         mean(acc3.value().tracked), percentile(acc3.value().tracked, 0.95), mean(acc2.value().tracked),
         percentile(acc2.value().tracked, 0.95), mean(acc3.value().solved),
         percentile(acc3.value().solved, 0.95), early.found, early.gestures, early.wrong, late.wrong,
-        percentile(early.delays_s, 0.5), percentile(late.delays_s, 0.5));
+        percentile(early.delays_s, 0.5), percentile(late.delays_s, 0.5), early_truth.found,
+        percentile(early_truth.delays_s, 0.5), percentile(late_truth.delays_s, 0.5));
   } else {
     std::printf("capture rig on the closed loop (%zu frames, %dx%d, one core)\n", f.images.size(), f.width,
                 f.height);
@@ -245,6 +253,11 @@ int run_capture_bench(const CaptureBenchOptions& o) {
         "  pointing: %d of %d found; median delay from gesture start %.0f ms early, %.0f ms without\n",
         early.found, early.gestures, percentile(early.delays_s, 0.5) * 1e3,
         percentile(late.delays_s, 0.5) * 1e3);
+    std::printf(
+        "  pointing on the figure's own joints: %d of %d found; median delay %.0f ms early, %.0f ms "
+        "without\n",
+        early_truth.found, early_truth.gestures, percentile(early_truth.delays_s, 0.5) * 1e3,
+        percentile(late_truth.delays_s, 0.5) * 1e3);
   }
   return 0;
 }

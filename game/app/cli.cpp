@@ -121,7 +121,7 @@ void add_bench(CLI::App& app, int& code, AllOptions& all) {
   auto* cap = bench->add_subcommand(
       "capture",
       "camera rig frames per second on one core (1 and 2 cameras) and joint error on the closed loop");
-  cap->add_option("--frames", cb->frames, "frames of the closed loop rendered and timed")
+  cap->add_option("--frames", cb->frames, "frames of the closed loop rendered and timed (default: all)")
       ->check(CLI::Range(10, 5000));
   cap->add_option("--min-time", cb->min_time_s, "seconds per measurement");
   cap->add_flag("--json", cb->json, "one JSON object");

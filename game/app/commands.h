@@ -193,7 +193,7 @@ int run_capture_sim(const CaptureSimOptions& o);
 
 // `rhp bench capture`: the rig's cost per frame on one core and its accuracy.
 struct CaptureBenchOptions {
-  int frames = 300;
+  int frames = 0;  // 0: the whole scripted performance
   double min_time_s = 1.0;
   bool json = false;
 };

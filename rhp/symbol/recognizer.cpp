@@ -213,11 +213,73 @@ void Recognizer::step(Track& track, Cond cond, const Symbol& candidate, float co
   }
 }
 
-bool Recognizer::pointing_may_start(int arm, bool has_participant) const {
+float Recognizer::arm_speed_deg_s(int arm, int k) const {
+  const Sample& a = sample_back(k);
+  if (!a.arm_ok[arm]) return -1.0f;
+  const std::int64_t gap_us = std::int64_t{options_.swing_speed_ms} * 1000;
+  for (int j = k + 1; j < history_size_; ++j) {
+    const Sample& b = sample_back(j);
+    if (!b.arm_ok[arm]) return -1.0f;
+    const std::int64_t dt_us = a.t_us - b.t_us;
+    if (dt_us >= gap_us)
+      return angle_deg(a.direction[arm], b.direction[arm]) * 1e6f / static_cast<float>(dt_us);
+  }
+  return -1.0f;
+}
+
+bool Recognizer::swing_ends_at(int arm, const glm::vec3& head, const glm::vec3& shoulder, int target) const {
+  const RecognizerOptions& o = options_;
+  if (target < 0 || history_size_ < 3) return false;
+  const float speed = arm_speed_deg_s(arm, 0);
+  if (!(speed > 0.0f)) return false;
+  // The speed one step before, for the deceleration, and the swing's peak.
+  const Sample& now = sample_back(0);
+  const std::int64_t gap_us = std::int64_t{o.swing_speed_ms} * 1000;
+  const std::int64_t window_us = std::int64_t{o.swing_window_ms} * 1000;
+  float before = -1.0f, peak = speed;
+  std::int64_t before_dt_us = 0;
+  for (int k = 1; k < history_size_; ++k) {
+    const Sample& s = sample_back(k);
+    if (now.t_us - s.t_us > window_us || !s.arm_ok[arm]) break;
+    const float v = arm_speed_deg_s(arm, k);
+    if (v < 0.0f) break;
+    if (before < 0.0f && now.t_us - s.t_us >= gap_us) {
+      before = v;
+      before_dt_us = now.t_us - s.t_us;
+    }
+    peak = std::max(peak, v);
+  }
+  if (before < 0.0f || peak < o.swing_min_peak_deg_s) return false;
+  if (speed > o.swing_settle_fraction * peak || !(speed < before)) return false;
+  // Where it stops at this deceleration: speed² / (2 · deceleration) further on,
+  // turning the way it turns now.
+  const float decel = (before - speed) * 1e6f / static_cast<float>(before_dt_us);
+  const float ahead = std::min(speed * speed / (2.0f * decel), o.swing_max_predict_deg);
+  glm::vec3 motion{0.0f};
+  for (int j = 1; j < history_size_; ++j) {
+    const Sample& s = sample_back(j);
+    if (!s.arm_ok[arm]) return false;
+    if (now.t_us - s.t_us >= gap_us) {
+      motion = now.direction[arm] - s.direction[arm];
+      break;
+    }
+  }
+  const glm::vec3& d = now.direction[arm];
+  const glm::vec3 tangent = motion - glm::dot(motion, d) * d;
+  const float tangent_len = glm::length(tangent);
+  if (!(tangent_len > 1e-6f)) return false;
+  const float a = rad(ahead);
+  const glm::vec3 stop = std::cos(a) * d + std::sin(a) * (tangent / tangent_len);
+  float stop_angle = 0.0f;
+  return nearest_target(head, shoulder, stop, &stop_angle) == target && stop_angle <= o.pointing_enter_deg;
+}
+
+bool Recognizer::pointing_may_start(int arm, const glm::vec3& head, const glm::vec3& shoulder,
+                                    int target) const {
   const Sample& now = sample_back(0);
   const float ext = now.extension[arm];
-  if (options_.early_pointing && has_participant && ext >= options_.pointing_early_extension &&
-      arm_stable(arm, false)) {
+  if (options_.early_pointing && target >= 0 && ext >= options_.pointing_early_extension &&
+      (arm_stable(arm, false) || swing_ends_at(arm, head, shoulder, target))) {
     return true;
   }
   return ext >= options_.pointing_full_extension && arm_stable(arm, true);
@@ -237,20 +299,20 @@ void Recognizer::recognize_pointing(const body::BodyFrame& f, const glm::vec3& h
         {f[hand].confidence, f[elbow].confidence, f[Joint::head].confidence, f[Joint::torso].confidence});
   };
   // Candidate symbol for an arm: the participant within the enter angle, else a direction.
-  const auto candidate = [&](int arm, bool* has_participant, float* confidence) {
+  // *target: the view target resolved, or -1.
+  const auto candidate = [&](int arm, int* target, float* confidence) {
     const glm::vec3& d = now.direction[arm];
     float a = 0.0f;
     const int best = nearest_target(head, shoulder[arm], d, &a);
-    *has_participant = best >= 0 && a <= o.pointing_enter_deg;
+    const bool has = best >= 0 && a <= o.pointing_enter_deg;
+    *target = has ? best : -1;
     const float ext_margin =
-        margin_factor(now.extension[arm] - (o.early_pointing && *has_participant ? o.pointing_early_extension
-                                                                                 : o.pointing_full_extension),
+        margin_factor(now.extension[arm] -
+                          (o.early_pointing && has ? o.pointing_early_extension : o.pointing_full_extension),
                       0.2f);
-    const float angle_margin =
-        *has_participant ? margin_factor(o.pointing_enter_deg - a, o.pointing_enter_deg) : 1.0f;
+    const float angle_margin = has ? margin_factor(o.pointing_enter_deg - a, o.pointing_enter_deg) : 1.0f;
     *confidence = joint_confidence(arm) * std::min(ext_margin, angle_margin);
-    return *has_participant ? Symbol::pointing_at(view_[static_cast<std::size_t>(best)].participant)
-                            : direction_symbol(d);
+    return has ? Symbol::pointing_at(view_[static_cast<std::size_t>(best)].participant) : direction_symbol(d);
   };
 
   if (pointing_.active) {
@@ -294,10 +356,10 @@ void Recognizer::recognize_pointing(const body::BodyFrame& f, const glm::vec3& h
                 angle_deg(symbol_direction(current), d) > o.pointing_direction_change_deg;
     }
     if (!changed) return;
-    bool has_participant = false;
+    int target = -1;
     float confidence = 0.0f;
-    const Symbol next = candidate(arm, &has_participant, &confidence);
-    if (next == current || !pointing_may_start(arm, has_participant)) return;
+    const Symbol next = candidate(arm, &target, &confidence);
+    if (next == current || !pointing_may_start(arm, head, shoulder[arm], target)) return;
     release(pointing_, t, out);
     start(pointing_, next, confidence, t, out);
     pointing_arm_ = arm;
@@ -309,10 +371,10 @@ void Recognizer::recognize_pointing(const body::BodyFrame& f, const glm::vec3& h
     if (!now.arm_ok[arm] || blocked[arm] || hand_up[arm]) continue;
     const glm::vec3& d = now.direction[arm];
     if (deg(std::asin(std::clamp(d.y, -1.0f, 1.0f))) < o.pointing_enter_elevation_deg) continue;
-    bool has_participant = false;
+    int target = -1;
     float confidence = 0.0f;
-    const Symbol s = candidate(arm, &has_participant, &confidence);
-    if (!pointing_may_start(arm, has_participant)) continue;
+    const Symbol s = candidate(arm, &target, &confidence);
+    if (!pointing_may_start(arm, head, shoulder[arm], target)) continue;
     start(pointing_, s, confidence, t, out);
     pointing_arm_ = arm;
     return;

@@ -73,12 +73,15 @@ struct RecognizerOptions {
   float hip_half_width_m = 0.15f;
 
   // Pointing: the ray from the estimated shoulder through the hand. With
-  // early_pointing a pointing starts once the arm's direction is stable and it
-  // is >= pointing_early_extension with a participant resolved; otherwise (and
-  // always for pointing_toward) only at pointing_full_extension and still. On
+  // early_pointing a pointing at a participant starts once the arm is >=
+  // pointing_early_extension and either its direction is stable or a swing is
+  // ending on that participant (below); otherwise (and always for
+  // pointing_toward) only at pointing_full_extension and still. On
   // the test's scripted gestures (recognizer_test.cpp, RecognitionStats) early
-  // starts ~320 ms sooner, ~330 ms before full extension, and every feint there
-  // (3 of 7 gestures) fools it at first; late starts are never fooled.
+  // starts ~400 ms sooner, ~420 ms before full extension, and every feint there
+  // (3 of 7 gestures) fools it at first; late starts are never fooled. On the
+  // closed loop's rendered figure, whose arm swings up straight, the swing rule
+  // starts ~130 ms sooner (`rhp bench capture`).
   bool early_pointing = true;
   float pointing_early_extension = 0.60f;       // |shoulder→hand| / (upper + lower arm), early start
   float pointing_full_extension = 0.90f;        // the same, start without early pointing
@@ -99,6 +102,18 @@ struct RecognizerOptions {
   float stable_spread_deg = 8.0f;
   float still_extension_spread = 0.05f;
   float direction_smoothing_ms = 40.0f;  // time constant of the direction filter
+  // Early pointing on a swing (a straight arm raised or swept to its target,
+  // where extension tells nothing): the arm's angular speed, measured over
+  // swing_speed_ms, has fallen below swing_settle_fraction of its peak in the
+  // last swing_window_ms (which reached swing_min_peak_deg_s) and is still
+  // falling, and both the arm's direction and where it will stop at that
+  // deceleration (at most swing_max_predict_deg further) resolve to the same
+  // participant. A swing that sweeps past a participant at speed never names it.
+  int swing_speed_ms = 30;
+  int swing_window_ms = 600;
+  float swing_min_peak_deg_s = 60.0f;
+  float swing_settle_fraction = 0.5f;
+  float swing_max_predict_deg = 15.0f;
 
   // A hand is above the head when hand.y - head.y exceeds these.
   float hand_above_head_enter_m = 0.05f;
@@ -224,7 +239,13 @@ class Recognizer {
                      float* angle_deg) const;
   float angle_to_target(int index, const glm::vec3& head, const glm::vec3& origin,
                         const glm::vec3& dir) const;
-  bool pointing_may_start(int arm, bool has_participant) const;
+  // Angular speed of an arm (deg/s) between sample k and the first older one
+  // at least swing_speed_ms before it; -1 without such a pair.
+  float arm_speed_deg_s(int arm, int k) const;
+  // A swing of `arm` is ending on view target `target` (see swing_* options).
+  bool swing_ends_at(int arm, const glm::vec3& head, const glm::vec3& shoulder, int target) const;
+  // `target`: the view target the arm's direction resolves to, or -1.
+  bool pointing_may_start(int arm, const glm::vec3& head, const glm::vec3& shoulder, int target) const;
   void recognize_pointing(const body::BodyFrame& f, const glm::vec3& head,
                           const std::array<glm::vec3, 2>& shoulder, const std::array<bool, 2>& hand_up,
                           const std::array<bool, 2>& blocked, std::vector<Recognized>& out);

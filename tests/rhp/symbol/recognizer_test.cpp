@@ -920,6 +920,63 @@ TEST(Recognizer, FeintEndsOnTheFinalTarget) {
   }
 }
 
+// A straight arm (extension tells nothing) swung from rest to P2 in 400 ms and
+// held: early pointing names P2 while the swing is still ending, before the
+// direction is stable, at 30 and 60 frames/s and under noise; never anyone else.
+TEST(Recognizer, EarlyPointingCatchesAStraightArmSwingBeforeItSettles) {
+  Figure down = rest();
+  down.arm[1].extension = 1.0f;
+  const Figure at_p2 = pointing(1, aim_at(1, view_direction(kTargetYaw[1], -5.0f)), 1.0f);
+  const Script swing = {{0, down}, {300, down}, {700, at_p2}, {1700, at_p2}, {2100, down}, {2500, down}};
+  for (const int hz : {30, 60}) {
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      const auto fs = frames(swing, {.hz = hz, .seed = seed});
+      std::array<std::int64_t, 2> start_us{-1, -1};
+      for (const bool early : {false, true}) {
+        RecognizerOptions o;
+        o.early_pointing = early;
+        Recognizer r = with_view(o);
+        const auto out = run(r, fs);
+        expect_balanced(out);
+        const auto pts = starts_of(out, Label::pointing);
+        ASSERT_EQ(pts.size(), 1u) << hz << " Hz, seed " << seed << ": " << describe(out);
+        EXPECT_EQ(pts[0], Symbol::pointing_at(2)) << describe(out);
+        for (const Recognized& x : out) {
+          if (x.symbol == Symbol::pointing_at(2)) start_us[early] = x.timestamp_us;
+        }
+      }
+      // The arm arrives at 700 ms; the stable direction is seen ~100 ms later.
+      EXPECT_GE(start_us[0], 700000) << hz << " Hz, seed " << seed;
+      EXPECT_LT(start_us[1], 700000) << hz << " Hz, seed " << seed;
+      EXPECT_GE(start_us[0] - start_us[1], 80000) << hz << " Hz, seed " << seed;
+    }
+  }
+}
+
+// A straight arm swept from P1 across P2 and P3 to P4 at speed: the swing ends
+// on P4, and the participants it passed are never named.
+TEST(Recognizer, ASwingSweepingPastParticipantsNamesOnlyWhereItEnds) {
+  const Figure at_p1 = pointing(1, aim_at(1, view_direction(kTargetYaw[0], -5.0f)), 1.0f);
+  const Figure at_p4 = pointing(1, aim_at(1, view_direction(kTargetYaw[3], -5.0f)), 1.0f);
+  Figure down = rest();
+  down.arm[1].extension = 1.0f;
+  // Rise to P1, hold there too briefly for any start, sweep to P4 in 500 ms.
+  const Script sweep = {{0, down},     {200, down},   {500, at_p1}, {520, at_p1},
+                        {1020, at_p4}, {2000, at_p4}, {2400, down}, {2800, down}};
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    Recognizer r = with_view();
+    const auto out = run(r, frames(sweep, {.hz = 30, .seed = seed}));
+    expect_balanced(out);
+    const auto pts = starts_of(out, Label::pointing);
+    ASSERT_FALSE(pts.empty()) << describe(out);
+    for (const Symbol& p : pts) {
+      EXPECT_NE(p, Symbol::pointing_at(2)) << describe(out);
+      EXPECT_NE(p, Symbol::pointing_at(3)) << describe(out);
+    }
+    EXPECT_EQ(pts.back(), Symbol::pointing_at(4)) << describe(out);
+  }
+}
+
 TEST(Recognizer, ArmThatRisesAndDropsWithoutEarlyPointingGivesNothing) {
   RecognizerOptions o;
   o.early_pointing = false;
