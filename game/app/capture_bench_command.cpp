@@ -250,9 +250,10 @@ int run_capture_bench(const CaptureBenchOptions& o) {
     std::printf("  elbows and knees (IK), 3 cameras: mean %.1f mm, p95 %.1f mm\n",
                 mean(acc3.value().solved) * 1e3, percentile(acc3.value().solved, 0.95) * 1e3);
     std::printf(
-        "  pointing: %d of %d found; median delay from gesture start %.0f ms early, %.0f ms without\n",
+        "  pointing: %d of %d found; median delay from gesture start %.0f ms early, %.0f ms without; "
+        "wrong targets named first: %d early, %d without\n",
         early.found, early.gestures, percentile(early.delays_s, 0.5) * 1e3,
-        percentile(late.delays_s, 0.5) * 1e3);
+        percentile(late.delays_s, 0.5) * 1e3, early.wrong, late.wrong);
     std::printf(
         "  pointing on the figure's own joints: %d of %d found; median delay %.0f ms early, %.0f ms "
         "without\n",
