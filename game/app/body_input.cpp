@@ -83,7 +83,7 @@ std::vector<symbol::ViewTarget> screen_view(
   return view;
 }
 
-BodyInput BodyInput::open(const std::vector<std::string>& specs, std::function<std::int64_t()> clock_us,
+BodyInput BodyInput::over(std::vector<std::unique_ptr<acquire::BodySource>> sources,
                           const symbol::Situation* situation, const std::vector<symbol::ViewTarget>& view,
                           std::FILE* log) {
   BodyInput in;
@@ -94,16 +94,27 @@ BodyInput BodyInput::open(const std::vector<std::string>& specs, std::function<s
   if (Status st = in.symbolizer_->set_view(view); !st.ok() && log) {
     std::fprintf(log, "input: %s\n", st.error().message.c_str());
   }
+  in.sources_ = std::move(sources);
+  if (log && in.active()) std::fprintf(log, "input: %s\n", in.sources_[0]->name().c_str());
+  return in;
+}
+
+BodyInput BodyInput::open(const std::vector<std::string>& specs, std::function<std::int64_t()> clock_us,
+                          const symbol::Situation* situation, const std::vector<symbol::ViewTarget>& view,
+                          std::FILE* log) {
+  std::vector<std::unique_ptr<acquire::BodySource>> sources;
+  int failures = 0;
   for (const std::string& spec : specs) {
     auto source = open_body_source(spec, clock_us);
     if (!source.ok()) {
       if (log) std::fprintf(log, "input: %s; left out\n", source.error().message.c_str());
-      ++in.failures_;
+      ++failures;
       continue;
     }
-    in.sources_.push_back(std::move(source).value());
+    sources.push_back(std::move(source).value());
   }
-  if (log && in.active()) std::fprintf(log, "input: %s\n", in.sources_[0]->name().c_str());
+  BodyInput in = over(std::move(sources), situation, view, log);
+  in.failures_ = failures;
   return in;
 }
 

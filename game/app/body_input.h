@@ -41,6 +41,10 @@ class BodyInput {
   static BodyInput open(const std::vector<std::string>& specs, std::function<std::int64_t()> clock_us,
                         const symbol::Situation* situation, const std::vector<symbol::ViewTarget>& view,
                         std::FILE* log = stderr);
+  // The same chain over sources already open, in order (what open() builds).
+  static BodyInput over(std::vector<std::unique_ptr<acquire::BodySource>> sources,
+                        const symbol::Situation* situation, const std::vector<symbol::ViewTarget>& view,
+                        std::FILE* log = stderr);
 
   // Appends the symbols recognised since the last poll.
   void poll(std::vector<symbol::Symbol>& out);
