@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "rhp/core/log.h"
@@ -29,6 +30,20 @@ ImageView view_of(const cv::Mat& m) {
   return ImageView{m.cols, m.rows, m.channels(), m.step[0],
                    std::span<const std::uint8_t>(m.data, m.step[0] * static_cast<std::size_t>(m.rows))};
 }
+
+// OpenCV's own log is silenced while a file is opened: a missing file is
+// probed by every backend in turn (GStreamer, image sequences), each printing
+// its failure; ours is the one error that names the file.
+class QuietOpenCv {
+ public:
+  QuietOpenCv() : previous_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {}
+  ~QuietOpenCv() { cv::utils::logging::setLogLevel(previous_); }
+  QuietOpenCv(const QuietOpenCv&) = delete;
+  QuietOpenCv& operator=(const QuietOpenCv&) = delete;
+
+ private:
+  cv::utils::logging::LogLevel previous_;
+};
 
 }  // namespace
 
@@ -57,7 +72,13 @@ Expected<VideoFrames> VideoFrames::open(const std::vector<std::string>& sources,
       cv::VideoCapture cap;
       int index = 0;
       const bool device = is_device(src, index);
-      const bool opened = device ? cap.open(index, cv::CAP_V4L2) : cap.open(src, cv::CAP_ANY);
+      bool opened = false;
+      if (device) {
+        opened = cap.open(index, cv::CAP_V4L2);
+      } else {
+        const QuietOpenCv quiet;
+        opened = cap.open(src, cv::CAP_ANY);
+      }
       if (!opened || !cap.isOpened()) {
         return fail("acquire: cannot open " + std::string(device ? "camera " : "video file ") + src +
                     (device ? " (is it plugged in, and may this user read /dev/video*?)"
