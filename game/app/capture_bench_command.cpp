@@ -207,10 +207,12 @@ int run_capture_bench(const CaptureBenchOptions& o) {
   }
   auto acc3 = run_rig(f, 3);
   auto acc2 = run_rig(f, 2);
-  if (!acc3.ok() || !acc2.ok()) {
-    std::fprintf(stderr, "rhp bench capture: %s\n",
-                 (acc3.ok() ? acc2.error() : acc3.error()).message.c_str());
-    return 1;
+  auto acc1 = run_rig(f, 1);
+  for (const auto* acc : {&acc3, &acc2, &acc1}) {
+    if (!acc->ok()) {
+      std::fprintf(stderr, "rhp bench capture: %s\n", acc->error().message.c_str());
+      return 1;
+    }
   }
   const PointingDelay early = pointing_delay(f, acc3.value().frames, true);
   const PointingDelay late = pointing_delay(f, acc3.value().frames, false);
@@ -247,6 +249,8 @@ int run_capture_bench(const CaptureBenchOptions& o) {
                 mean(acc3.value().tracked) * 1e3, percentile(acc3.value().tracked, 0.95) * 1e3);
     std::printf("  joint error, 2 cameras: mean %.1f mm, p95 %.1f mm\n", mean(acc2.value().tracked) * 1e3,
                 percentile(acc2.value().tracked, 0.95) * 1e3);
+    std::printf("  joint error, 1 camera (depth from the body's size): mean %.1f mm, p95 %.1f mm\n",
+                mean(acc1.value().tracked) * 1e3, percentile(acc1.value().tracked, 0.95) * 1e3);
     std::printf("  elbows and knees (IK), 3 cameras: mean %.1f mm, p95 %.1f mm\n",
                 mean(acc3.value().solved) * 1e3, percentile(acc3.value().solved, 0.95) * 1e3);
     std::printf(
