@@ -34,6 +34,11 @@ constexpr double kTorsoCoreAboveChest = 0.05;
 constexpr double kHeadCentreOfHeight = 1.63 / 1.7;  // head centre height / body height
 
 constexpr std::int64_t kLostAfterUs = 500'000;
+// A foot whose triangulated point is lower than this above its standing height
+// is standing (blob triangulation puts a standing shoe below the floor).
+constexpr double kFootLiftedM = 0.10;
+constexpr double kLimbSlack = 0.05;
+constexpr double kFeetApartM = 0.08;  // feet this far apart give the body's sideways axis
 
 std::string camera_label(const CameraModel& c, int i) {
   return "camera " + std::to_string(i) + (c.name.empty() ? "" : " (" + c.name + ")");
@@ -45,6 +50,7 @@ struct Track {
   std::int64_t seen_us = 0;
   bool tracked = false;
   bool ever_seen = false;
+  std::int64_t triangulated_us = -1;  // when two or more cameras last agreed on it
   OneEuroFilter filter;
 };
 
@@ -102,6 +108,79 @@ struct CameraRig::State {
     if (!tr.tracked) return tr.ever_seen ? tr.position : rest_point(p, body);
     const double dt = std::clamp(static_cast<double>(t_us - tr.seen_us) * 1e-6, 0.0, 0.2);
     return tr.position + tr.velocity * dt;
+  }
+  // Camera i's ray through a (distorted) pixel: its centre and a unit direction, world frame.
+  std::pair<glm::dvec3, glm::dvec3> ray(int i, const glm::dvec2& px) const {
+    const CameraModel& cam = cameras[static_cast<std::size_t>(i)];
+    const glm::dvec2 ideal = undistort_pixel(cam, px);
+    const glm::dvec3 ray_cam =
+        glm::normalize(glm::dvec3((ideal.x - cam.cx) / cam.fx, (ideal.y - cam.cy) / cam.fy, 1.0));
+    return {centres[static_cast<std::size_t>(i)], glm::transpose(cam.rotation) * ray_cam};
+  }
+  // How far along a single camera's ray (from `origin`, unit `dir`) a point
+  // lies, from the body (the head's depth comes from its size instead):
+  // - torso and hips stand under the head (or the torso): the ray's point
+  //   nearest that vertical line;
+  // - a foot seen looking down stands on the floor: where the ray meets it
+  //   (the shoe's blob is mostly its lower edge and the toe; measured on the
+  //   closed loop, this lands within 3 cm where the shoe-centre height lands
+  //   9 cm short);
+  // - a hand is within arm's reach of its shoulder: where the ray meets the
+  //   reach sphere, the crossing nearer the hand's prediction (one camera
+  //   cannot tell a bent arm from a straight one, so arms read as extended);
+  // - otherwise (nothing to hang from yet) the prediction's depth.
+  // A point triangulated within the last kLostAfterUs (a second camera lost it
+  // for a moment) keeps its prediction's depth: that is better than any of these.
+  double one_view_depth(RigPoint p, const glm::dvec3& origin, const glm::dvec3& dir,
+                        std::int64_t t_us) const {
+    const double sc = body.scale();
+    const double from_prediction = std::max(0.1, glm::dot(predicted(p, t_us) - origin, dir));
+    const Track& self = tracks[static_cast<int>(p)];
+    if (self.tracked && self.triangulated_us >= 0 && t_us - self.triangulated_us <= kLostAfterUs)
+      return from_prediction;
+    const Track& head = tracks[static_cast<int>(RigPoint::head)];
+    const Track& torso = tracks[static_cast<int>(RigPoint::torso)];
+    const auto under = [&](const glm::dvec3& above) {
+      const glm::dvec2 d(dir.x, dir.z), w(above.x - origin.x, above.z - origin.z);
+      const double dd = glm::dot(d, d);
+      return dd > 1e-6 ? std::max(0.1, glm::dot(d, w) / dd) : from_prediction;
+    };
+    switch (p) {
+      case RigPoint::head:
+        return from_prediction;
+      case RigPoint::torso:
+        return head.tracked ? under(head.position) : from_prediction;
+      case RigPoint::hips:
+        return torso.tracked ? under(torso.position) : head.tracked ? under(head.position) : from_prediction;
+      case RigPoint::left_foot:
+      case RigPoint::right_foot: {
+        if (dir.y < -0.05 && origin.y > 0.0) return -origin.y / dir.y;
+        return torso.tracked ? under(torso.position) : from_prediction;
+      }
+      case RigPoint::left_hand:
+      case RigPoint::right_hand: {
+        if (!head.tracked || !torso.tracked) return from_prediction;
+        const glm::dvec3 axis = head.position - torso.position;
+        if (glm::length(axis) < 0.05) return from_prediction;
+        const glm::dvec3 up = glm::normalize(axis);
+        glm::dvec3 forward = facing.tracked ? facing.position : glm::dvec3(0.0, 0.0, 1.0);
+        forward -= up * glm::dot(forward, up);
+        forward = glm::length(forward) > 1e-6 ? glm::normalize(forward) : glm::dvec3(0.0, 0.0, 1.0);
+        const double side = p == RigPoint::left_hand ? 1.0 : -1.0;
+        const glm::dvec3 shoulder = torso.position + up * (kShoulderUp * sc) +
+                                    glm::normalize(glm::cross(up, forward)) * (side * kShoulderOut * sc);
+        const double reach = (kUpperArm + kForearm + kHandCentre) * sc;
+        // |origin + t·dir − shoulder| = reach: t = b ± √(b² − c).
+        const glm::dvec3 m = origin - shoulder;
+        const double b = -glm::dot(m, dir);
+        const double disc = b * b - (glm::dot(m, m) - reach * reach);
+        if (disc < 0.0) return std::max(0.1, b);  // the ray passes beyond reach: its nearest point
+        const double near = b - std::sqrt(disc), far = b + std::sqrt(disc);
+        const double t = std::abs(near - from_prediction) <= std::abs(far - from_prediction) ? near : far;
+        return std::max(0.1, t);
+      }
+    }
+    return from_prediction;
   }
   // Hands move fastest (a hand thrown up crosses a metre in a third of a
   // second), so their gate is wider.
@@ -311,8 +390,13 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
   s.stats.cameras = n;
   std::array<double, kRigPointCount> confidence{};
   std::array<int, kRigPointCount> views{};
-  for (int p = 0; p < kRigPointCount; ++p) {
-    const auto point = static_cast<RigPoint>(p);
+  // The head first, then what hangs from it, so a point seen by one camera
+  // only can be placed against the points already placed this frame.
+  constexpr std::array<RigPoint, kRigPointCount> kOrder = {
+      RigPoint::head,       RigPoint::torso,     RigPoint::hips,      RigPoint::left_foot,
+      RigPoint::right_foot, RigPoint::left_hand, RigPoint::right_hand};
+  for (const RigPoint point : kOrder) {
+    const int p = static_cast<int>(point);
     s.observations.clear();
     int single = -1;
     for (int i = 0; i < n; ++i) {
@@ -329,6 +413,30 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       if (auto tri = triangulate_robust(s.observations, s.options.outlier_px)) {
         measured = tri->point;
         confidence[static_cast<std::size_t>(p)] = 1.0;
+        s.tracks[static_cast<std::size_t>(p)].triangulated_us = t_us;
+      }
+    }
+    // A shoe on the floor (not triangulated, or triangulated low): where each
+    // camera's ray through its blob meets the floor, averaged. Blob centroids
+    // of a shoe seen from above and from the front are not one point, so
+    // triangulating them lands centimetres behind and below the shoe; the
+    // floor crossing of each ray lands on it.
+    if ((point == RigPoint::left_foot || point == RigPoint::right_foot) &&
+        (!measured || measured->y < rest_point(point, s.body).y + kFootLiftedM)) {
+      glm::dvec3 sum(0.0);
+      int crossings = 0;
+      for (int i = 0; i < n; ++i) {
+        const auto& px = s.seen[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
+        if (!px) continue;
+        const auto [origin, dir] = s.ray(i, *px);
+        if (dir.y < -0.05 && origin.y > 0.0) {
+          sum += origin + dir * (-origin.y / dir.y);
+          ++crossings;
+        }
+      }
+      if (crossings > 0) {
+        measured = sum / static_cast<double>(crossings);
+        confidence[static_cast<std::size_t>(p)] = crossings >= 2 ? 1.0 : 0.5;
       }
     }
     if (!measured && single >= 0) {
@@ -338,17 +446,14 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
           undistort_pixel(cam, *s.seen[static_cast<std::size_t>(single)][static_cast<std::size_t>(p)]);
       const glm::dvec3 ray_cam =
           glm::normalize(glm::dvec3((ideal.x - cam.cx) / cam.fx, (ideal.y - cam.cy) / cam.fy, 1.0));
-      const glm::dmat3 rt = glm::transpose(cam.rotation);
-      const glm::dvec3 origin = s.centres[static_cast<std::size_t>(single)];
-      const glm::dvec3 dir = rt * ray_cam;
-      double depth;
+      const auto [origin, dir] =
+          s.ray(single, *s.seen[static_cast<std::size_t>(single)][static_cast<std::size_t>(p)]);
       const auto& wh = s.head_width_px[static_cast<std::size_t>(single)];
-      if (point == RigPoint::head && wh && wh->x > 2.0) {
-        depth = cam.fx * kHeadWidth * s.body.scale() / wh->x / ray_cam.z;
-      } else {
-        depth = std::max(0.1, glm::dot(s.predicted(point, t_us) - origin, dir));
-      }
-      measured = origin + dir * depth;
+      const std::optional<double> head_depth =
+          point == RigPoint::head && wh && wh->x > 2.0
+              ? std::optional<double>(cam.fx * kHeadWidth * s.body.scale() / wh->x / ray_cam.z)
+              : std::nullopt;
+      measured = origin + dir * (head_depth ? *head_depth : s.one_view_depth(point, origin, dir, t_us));
       confidence[static_cast<std::size_t>(p)] = 0.5;
     }
     Track& tr = s.tracks[static_cast<std::size_t>(p)];
@@ -357,9 +462,11 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       // From where the blobs are to the points the rig reports (rest_point).
       if (point == RigPoint::head) x.y += kHeadBlobBelowCentre * s.body.scale();
       if (point == RigPoint::torso) x.y -= kTorsoCoreAboveChest * s.body.scale();
-      // Shoes stand on the floor, not below it.
+      // Shoes stand on the floor, not in it: a shoe's centre is never lower
+      // than it is standing (blob centroids of a shoe seen from above and
+      // from the front triangulate below the floor).
       if (point == RigPoint::left_foot || point == RigPoint::right_foot)
-        x.y = std::max(x.y, rest_point(point, s.body).y * 0.5);
+        x.y = std::max(x.y, rest_point(point, s.body).y);
       if (s.options.filter_joints) x = tr.filter.filter(x, t_us);
       if (tr.tracked && t_us > tr.seen_us) {
         const double dt = static_cast<double>(t_us - tr.seen_us) * 1e-6;
@@ -458,10 +565,31 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
   if (ok(RigPoint::head) && ok(RigPoint::torso) &&
       glm::length(pos(RigPoint::head) - pos(RigPoint::torso)) > 0.05)
     up = glm::normalize(pos(RigPoint::head) - pos(RigPoint::torso));
+  // The body's own axes: sideways from the feet when they stand apart (the
+  // head turns without the hips), else from the facing.
   glm::dvec3 forward = s.facing.tracked ? s.facing.position : glm::dvec3(0.0, 0.0, 1.0);
   forward = forward - up * glm::dot(forward, up);
   forward = glm::length(forward) > 1e-6 ? glm::normalize(forward) : glm::dvec3(0.0, 0.0, 1.0);
-  const glm::dvec3 left = glm::normalize(glm::cross(up, forward));
+  glm::dvec3 left = glm::normalize(glm::cross(up, forward));
+  if (ok(RigPoint::left_foot) && ok(RigPoint::right_foot)) {
+    glm::dvec3 feet = pos(RigPoint::left_foot) - pos(RigPoint::right_foot);
+    feet -= up * glm::dot(feet, up);
+    if (glm::length(feet) > kFeetApartM * sc) {
+      left = glm::normalize(feet);
+      forward = glm::normalize(glm::cross(left, up));
+    }
+  }
+  // Two-bone IK near full extension turns centimetres of error in the
+  // measured reach into a knee or elbow thrown a decimetre out, and the ends
+  // are blob centroids, good to a few centimetres. So a limb whose reach is
+  // within kLimbSlack of its length is taken as straight, and a shorter one
+  // bends as if its bones were that much shorter (continuous at the edge).
+  const auto middle = [](const glm::dvec3& root, const glm::dvec3& end, double upper, double lower,
+                         const glm::dvec3& hint) {
+    const double chord = glm::length(end - root);
+    const double scale = std::min(1.0, std::max(chord / (upper + lower), 1.0 - kLimbSlack));
+    return solve_middle_joint(root, end, upper * scale, lower * scale, hint);
+  };
 
   out = body::BodyFrame{};
   out.timestamp_us = t_us;
@@ -492,8 +620,7 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       // Elbows hang down and a little out and back.
       const glm::dvec3 hint = -up + left * (0.5 * sx) - forward * 0.3;
       const Joint elbow = side == 0 ? Joint::left_elbow : Joint::right_elbow;
-      out[elbow].position =
-          glm::vec3(solve_middle_joint(shoulder, wrist, kUpperArm * sc, kForearm * sc, hint));
+      out[elbow].position = glm::vec3(middle(shoulder, wrist, kUpperArm * sc, kForearm * sc, hint));
       // A solved joint is as sure as the points it is solved from.
       out[elbow].confidence = std::min(out[Joint::torso].confidence,
                                        out[side == 0 ? Joint::left_hand : Joint::right_hand].confidence);
@@ -502,7 +629,7 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
       const glm::dvec3 hip = pos(RigPoint::hips) - up * (kHipDown * sc) + left * (sx * kHipOut * sc);
       const glm::dvec3 ankle = pos(foot) + up * (kAnkleUp * sc);
       const Joint knee = side == 0 ? Joint::left_knee : Joint::right_knee;
-      out[knee].position = glm::vec3(solve_middle_joint(hip, ankle, kThigh * sc, kShin * sc, forward));
+      out[knee].position = glm::vec3(middle(hip, ankle, kThigh * sc, kShin * sc, forward));
       out[knee].confidence = std::min(out[Joint::torso].confidence > 0.0f ? 1.0f : 0.5f,
                                       out[side == 0 ? Joint::left_foot : Joint::right_foot].confidence);
     }

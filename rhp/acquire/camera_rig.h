@@ -4,9 +4,11 @@
 // every joint seen by two or more cameras is triangulated (linear DLT over all
 // of them, dropping outliers), one seen by a single camera is placed on its
 // ray at the depth its body constrains (the one-camera mode: head depth from
-// its apparent size, hands within arm's reach); a 1€ filter smooths each joint;
-// elbows and knees come from two-bone IK with a swivel hint; the face features
-// inside the head blob give the facing.
+// its apparent size, torso and hips under the head, hands on their arm's
+// reach); a standing shoe is where its rays meet the floor; a 1€ filter
+// smooths each joint; elbows and knees come from two-bone IK with a swivel
+// hint, in the body's axes (sideways from the feet, so a turned head does not
+// turn the hips); the face features inside the head blob give the facing.
 #pragma once
 
 #include <array>

@@ -121,11 +121,28 @@ double percentile(std::vector<double> xs, double q) {
 // One test for the joints and the symbols: every case of this fixture renders
 // the whole loop again (CTest runs each in its own process).
 TEST_F(CaptureLoopTest, JointsFollowTheFigureAndSymbolsTheScript) {
-  for (int cameras : {3, 2}) {
+  // Bounds on the tracked points' error (metres) and the solved elbows' and
+  // knees' mean. One camera places what it sees on its ray by the body's
+  // constraints (head size, standing under the head, feet on the floor, hands
+  // within reach), so its bounds are looser.
+  struct Bounds {
+    int cameras;
+    double mean, p95, solved_mean;
+  };
+  for (const Bounds& b :
+       {Bounds{3, 0.04, 0.11, 0.06}, Bounds{2, 0.04, 0.11, 0.06}, Bounds{1, 0.07, 0.25, 0.10}}) {
+    const int cameras = b.cameras;
     const auto frames = track(cameras);
     std::vector<double> err;
+    double solved_sum = 0.0;
+    int solved_count = 0;
     int missing = 0;
     for (std::size_t k = 0; k < frames.size(); ++k) {
+      for (Joint j : {Joint::left_elbow, Joint::right_elbow, Joint::left_knee, Joint::right_knee}) {
+        if (frames[k][j].confidence <= 0.0f) continue;
+        solved_sum += glm::length(frames[k][j].position - rendered_->truth[k][j].position);
+        ++solved_count;
+      }
       for (Joint j : {Joint::head, Joint::torso, Joint::left_hand, Joint::right_hand, Joint::left_foot,
                       Joint::right_foot}) {
         if (frames[k][j].confidence <= 0.0f) {
@@ -191,8 +208,10 @@ TEST_F(CaptureLoopTest, JointsFollowTheFigureAndSymbolsTheScript) {
     std::cout << cameras << " cameras: joint error mean " << mean * 1e3 << " mm, p95 "
               << percentile(err, 0.95) * 1e3 << " mm, " << missing << " joint-frames missing of "
               << frames.size() * 6 << "\n";
-    EXPECT_LT(mean, 0.06) << cameras << " cameras";
-    EXPECT_LT(percentile(err, 0.95), 0.12) << cameras << " cameras";
+    EXPECT_LT(mean, b.mean) << cameras << " cameras";
+    EXPECT_LT(percentile(err, 0.95), b.p95) << cameras << " cameras";
+    ASSERT_GT(solved_count, 0) << cameras << " cameras";
+    EXPECT_LT(solved_sum / solved_count, b.solved_mean) << cameras << " cameras: elbows and knees";
     EXPECT_LT(missing, static_cast<int>(frames.size() * 6 / 20)) << cameras << " cameras";
   }
 
