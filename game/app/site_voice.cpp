@@ -124,6 +124,7 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
     auto device = AudioDevice::open(want_mic, want_speakers);
     if (device.ok()) {
       v->device_ = std::move(device).value();
+      v->mic_ = want_mic;
     } else {
       std::fprintf(log, "rhp: voice: %s; the game goes on without it%s\n", device.error().message.c_str(),
                    want_mic ? " (this site is not heard)" : " (voices are received but not heard here)");
@@ -240,7 +241,9 @@ void SiteVoice::capture_frame(std::int64_t now_us) {
   for (auto& sp : speakers_) {
     std::fill(frame_.begin(), frame_.end(), voice::Sample{0});
     if (sp->person) {
-      if (device_ != nullptr) {
+      // The device may be open for the speakers only (--voice-input FILE with
+      // the default --voice-output device): then the person speaks the file.
+      if (mic_) {
         device_->read(frame_);
       } else if (input_at_ < input_wav_.size()) {
         const std::size_t n = std::min(frame_.size(), input_wav_.size() - input_at_);

@@ -85,6 +85,7 @@ class SiteVoice {
   std::vector<std::string> names_;
   std::FILE* log_ = nullptr;
   std::unique_ptr<AudioDevice> device_;
+  bool mic_ = false;  // the person speaks into device_ (it was wanted and opened with input)
   std::vector<voice::Sample> input_wav_;
   std::size_t input_at_ = 0;
   std::vector<voice::Sample> output_wav_;
