@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <thread>
 
 #include "game/app/commands.h"
@@ -170,7 +171,13 @@ class VoiceHookup {
     // before it is ready goes as a plain command).
     opening_ = std::thread([this, o = o_.voice, site = s_.site.get(), words = sim.scenario_info().words,
                             names, seats, person_seat] {
-      result_ = SiteVoice::create(o, *site, words, names, seats, person_seat, stderr);
+      // The last line of defence: an exception leaving a std::thread's body
+      // calls std::terminate, and voice is not worth the game.
+      try {
+        result_ = SiteVoice::create(o, *site, words, names, seats, person_seat, stderr);
+      } catch (const std::exception& e) {
+        result_ = fail(std::string("opening voice threw: ") + e.what());
+      }
       opened_ = true;
     });
   }

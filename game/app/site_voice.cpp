@@ -101,7 +101,11 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
     for (std::size_t t = 0; t < v->words_.size(); ++t) {
       for (const std::string& name : {v->words_[t], std::to_string(t)}) {
         const std::string path = options.bot_voice + "/" + name + ".wav";
-        if (!std::filesystem::exists(path)) continue;
+        std::error_code ec;
+        // The error_code overload: this runs on the voice-opening thread, where a throw would end the game.
+        const bool exists = std::filesystem::exists(path, ec);
+        if (ec) return fail("--bot-voice: cannot look for " + path + ": " + ec.message());
+        if (!exists) continue;
         auto clip = voice::read_wav(path);
         if (!clip.ok()) return fail("--bot-voice: " + clip.error().message);
         v->bot_clips_[static_cast<std::uint16_t>(t)] = std::move(clip).value();

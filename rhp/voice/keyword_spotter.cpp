@@ -47,7 +47,17 @@ double zero_crossing_rate(std::span<const Sample> frame) {
 Expected<std::string> dictionary_subset(const std::string& dict, const std::set<std::string>& words) {
   std::ifstream in(dict);
   if (!in) return fail("keyword spotter: cannot read the dictionary " + dict);
-  std::string path = (std::filesystem::temp_directory_path() / "rhp-spotter-XXXXXX").string();
+  // The error_code overloads throughout: a spotter is opened on a thread of
+  // the app's, where an exception would end the program (TMPDIR naming a
+  // file makes temp_directory_path() throw).
+  std::error_code ec;
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path(ec);
+  if (ec) {
+    const char* env = std::getenv("TMPDIR");
+    return fail("keyword spotter: no temporary directory for the dictionary (TMPDIR=" +
+                std::string(env != nullptr ? env : "") + "): " + ec.message());
+  }
+  std::string path = (tmp / "rhp-spotter-XXXXXX").string();
   const int fd = mkstemp(path.data());
   if (fd < 0) return fail("keyword spotter: cannot create a temporary dictionary in " + path);
   close(fd);
@@ -58,7 +68,7 @@ Expected<std::string> dictionary_subset(const std::string& dict, const std::set<
     if (end != std::string::npos && words.contains(line.substr(0, end))) out << line << '\n';
   }
   if (!out) {
-    std::filesystem::remove(path);
+    std::filesystem::remove(path, ec);
     return fail("keyword spotter: cannot write the temporary dictionary " + path);
   }
   return path;
@@ -425,12 +435,15 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
   cmd_ln_t* config =
       cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", small_dict.value().c_str(),
                   "-logfn", "/dev/null", "-dither", "yes", nullptr);
+  std::error_code ec;
   if (!config) {
-    std::filesystem::remove(small_dict.value());
+    std::filesystem::remove(small_dict.value(), ec);
     return fail("keyword spotter: PocketSphinx refused its configuration (model " + dir + ")");
   }
   impl->ps.reset(ps_init(config));
-  std::filesystem::remove(small_dict.value());  // read by ps_init
+  // Read by ps_init. A file left behind is only litter in the temporary
+  // directory, not a reason to refuse the spotter.
+  std::filesystem::remove(small_dict.value(), ec);
   // ps_init keeps its own reference (measured under LeakSanitizer: without
   // this free, one configuration leaks per spotter).
   cmd_ln_free_r(config);

@@ -2,9 +2,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -175,6 +178,30 @@ TEST(KeywordSpotter, RefusesAMissingModel) {
   ASSERT_FALSE(s.ok());
   EXPECT_THAT(s.error().message,
               HasSubstr("pocketsphinx-en-us not installed? no /nonexistent/model/en-us/mdef"));
+}
+
+// Spotters open on the app's voice thread, where an exception would end the
+// program: a TMPDIR that is not a directory is an error naming it.
+TEST(KeywordSpotter, RefusesATmpdirThatIsAFile) {
+  char file[] = "/tmp/rhp-tmpdir-is-a-file-XXXXXX";
+  const int fd = mkstemp(file);
+  ASSERT_GE(fd, 0);
+  close(fd);
+  const char* before = std::getenv("TMPDIR");
+  const std::optional<std::string> saved =
+      before != nullptr ? std::optional<std::string>(before) : std::nullopt;
+  setenv("TMPDIR", file, 1);
+  auto s = KeywordSpotter::create(kPointing);
+  if (saved) {
+    setenv("TMPDIR", saved->c_str(), 1);
+  } else {
+    unsetenv("TMPDIR");
+  }
+  std::remove(file);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.error().message,
+              HasSubstr(std::string("keyword spotter: no temporary directory for the dictionary (TMPDIR=") +
+                        file + ")"));
 }
 
 TEST(KeywordSpotter, RefusesAPlaceholderWithoutNamesAndEmptyPhrases) {
