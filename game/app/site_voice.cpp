@@ -242,6 +242,11 @@ void SiteVoice::receive() {
 }
 
 void SiteVoice::capture_frame(std::int64_t now_us) {
+  // A frame caught up after a loop hitch was spoken when it was due, not now:
+  // its tick goes back by its lateness (as playback_frame's `late_ms`), so the
+  // frames of one catch-up do not all leave with the same tick.
+  const double late_ms = static_cast<double>(net::steady_clock_us() - now_us) / 1000.0;
+  const double spoken_at = std::max(0.0, site_->expected_command_tick() - late_ms / kTickMs);
   for (auto& sp : speakers_) {
     std::fill(frame_.begin(), frame_.end(), voice::Sample{0});
     if (sp->person) {
@@ -261,7 +266,7 @@ void SiteVoice::capture_frame(std::int64_t now_us) {
       if (sp->clip_at >= sp->clip->size()) sp->clip = nullptr;
     }
     sp->mouth.update(frame_);
-    if (sp->sender.push(frame_, site_->expected_command_tick(), sent_).ok())
+    if (sp->sender.push(frame_, spoken_at, sent_).ok())
       for (std::size_t i = 0; i < sent_.count; ++i) {
         // The first packet of a talkspurt carries the oldest pre-roll frame, captured count - 1 frames ago.
         auto& onsets = onsets_sent_[sp->seat];

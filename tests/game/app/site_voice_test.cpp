@@ -1,0 +1,135 @@
+#include "game/app/site_voice.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "net/loopback.h"
+#include "rhp/voice/opus_codec.h"
+#include "rhp/voice/voice_packet.h"
+#include "rhp/voice/wav_file.h"
+#include "tests/rhp/voice/speech_fixture.h"
+
+namespace rhp::app {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A world that only counts ticks: SiteVoice needs a site that plays, not a game.
+class TickWorld final : public net::World {
+ public:
+  std::int32_t tick() const override { return tick_; }
+  void advance(std::int32_t tick, std::span<const net::TurnCommand>) override { tick_ = tick; }
+  Status save(std::vector<std::uint8_t>& out) const override {
+    out.assign(4, 0);
+    return {};
+  }
+  Status load(std::span<const std::uint8_t>) override { return {}; }
+  std::uint64_t checksum() const override { return 0; }
+  bool finished() const override { return false; }
+
+ private:
+  std::int32_t tick_ = 0;
+};
+
+net::Fingerprint fingerprint() { return {"test-build", 1, 2, 3}; }
+
+// Two sites on a loopback network, on a virtual clock: the lockstep's
+// expected command tick stands still while SiteVoice's audio clock (the
+// steady clock) runs, so a frame's tick shows only what SiteVoice adds.
+struct Room {
+  Room() {
+    net::HostConfig hc;
+    hc.setup = {"ticks", 2, 7, 100000, {}};
+    hc.fingerprint = fingerprint();
+    host_transport = network.listen();
+    host = std::make_unique<net::LockstepHost>(hc, *host_transport, host_world, clock());
+    for (std::int8_t seat = 0; seat < 2; ++seat) {
+      auto& s = sites.emplace_back(std::make_unique<Slot>());
+      s->transport = network.connect();
+      net::SiteConfig sc;
+      sc.build = "test-build";
+      sc.seats = {seat};
+      Slot* slot = s.get();
+      s->site = std::make_unique<net::LockstepSite>(
+          sc, *s->transport,
+          [slot](const net::Welcome&) -> Expected<net::OpenedGame> {
+            return net::OpenedGame{&slot->world, fingerprint()};
+          },
+          clock());
+    }
+    for (int i = 0; i < 60; ++i) {
+      now_us += net::kTickUs;
+      host->update();
+      for (auto& s : sites) s->site->update();
+    }
+  }
+  net::Clock clock() {
+    return [this] { return now_us; };
+  }
+  net::LockstepSite& site() { return *sites[0]->site; }
+
+  struct Slot {
+    std::unique_ptr<net::Transport> transport;
+    TickWorld world;
+    std::unique_ptr<net::LockstepSite> site;
+  };
+  std::int64_t now_us = 0;
+  net::LoopbackNetwork network;
+  std::unique_ptr<net::Transport> host_transport;
+  TickWorld host_world;
+  std::unique_ptr<net::LockstepHost> host;
+  std::vector<std::unique_ptr<Slot>> sites;
+};
+
+const std::vector<std::string> kWords = {"A", "B", "C"};
+const std::vector<std::string> kNames = {"P1", "P2"};
+
+std::string temp_path(const std::string& name) {
+  return voice::testing::temp_dir() + "/site-voice-" + std::to_string(getpid()) + "-" + name;
+}
+
+TEST(SiteVoice, FramesCaughtUpLateCarryTheTickTheyWereSpokenOn) {
+  Room room;
+  ASSERT_EQ(room.site().phase(), net::LockstepSite::Phase::playing);
+  // Speech from the first sample, so the sender speaks within the catch-up.
+  std::vector<voice::Sample> speech = voice::testing::speak("hello hello hello");
+  ASSERT_FALSE(speech.empty());
+  std::size_t first = 0;
+  while (first < speech.size() && std::abs(speech[first]) < 1000) ++first;
+  speech.erase(speech.begin(), speech.begin() + static_cast<std::ptrdiff_t>(first));
+  const std::string input = temp_path("input.wav");
+  ASSERT_TRUE(voice::write_wav(input, speech).ok());
+
+  VoiceOptions o;
+  o.input = input;
+  o.output = "none";
+  auto created = SiteVoice::create(o, room.site(), kWords, kNames, {0}, 0, stderr);
+  ASSERT_TRUE(created.ok()) << created.error().message;
+  SiteVoice& v = *created.value();
+  std::vector<voice::VoicePacket> sent;
+  v.record = [&](int seat, std::span<const std::uint8_t> frame) {
+    voice::VoicePacket p;
+    if (seat == 0 && voice::decode_voice_packet(frame, p).ok()) sent.push_back(p);
+  };
+  // A loop hitch: the frames due meanwhile are all captured by one update.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  v.update();
+  std::filesystem::remove(input);
+
+  ASSERT_GE(sent.size(), 3u);
+  const double frame_ticks = voice::kFrameMs * net::kTicksPerSecond / 1000.0;  // 0.6
+  for (std::size_t i = 1; i < sent.size(); ++i) {
+    ASSERT_EQ(voice::sequence_delta(sent[i].sequence, sent[i - 1].sequence), 1);
+    EXPECT_NEAR(sent[i].spoken_at() - sent[i - 1].spoken_at(), frame_ticks, 0.02) << "frame " << i;
+  }
+}
+
+}  // namespace
+}  // namespace rhp::app
