@@ -6,6 +6,7 @@
 #include <set>
 #include <tuple>
 
+#include "rhp/core/log.h"
 #include "rhp/voice/wav_file.h"
 
 namespace rhp::app {
@@ -31,6 +32,19 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
 
+// Runs `spotter` over `frame`; false when it failed. A failing spotter fails
+// every frame after, so only its first error is said (on the log, `whose`
+// naming the stream); the rest are counted for the summary.
+bool spot(voice::KeywordSpotter& spotter, std::span<const voice::Sample> frame,
+          std::vector<voice::SpottedWord>& out, std::uint64_t& errors, const char* whose, int seat) {
+  const Status st = spotter.process(frame, out);
+  if (st.ok()) return true;
+  if (errors++ == 0)
+    log_warn("voice", std::string("spotting seat ") + std::to_string(seat) + "'s " + whose +
+                          " failed (its words are not spotted while it does): " + st.error().message);
+  return false;
+}
+
 }  // namespace
 
 struct SiteVoice::Speaker {
@@ -42,6 +56,7 @@ struct SiteVoice::Speaker {
   voice::MouthFromLoudness mouth{voice::MouthConfig{}};
   const std::vector<voice::Sample>* clip = nullptr;  // a bot's word being spoken
   std::size_t clip_at = 0;
+  std::uint64_t spot_errors = 0;
 };
 
 struct SiteVoice::Listener {
@@ -57,6 +72,7 @@ struct SiteVoice::Listener {
   std::vector<Heard> heard;
   std::uint64_t frames = 0;
   bool was_voice = false;
+  std::uint64_t spot_errors = 0;
 };
 
 namespace {
@@ -277,7 +293,7 @@ void SiteVoice::capture_frame(std::int64_t now_us) {
       }
     // The words this site says become its say symbols.
     spotted_.clear();
-    if (sp->spotter && sp->spotter->process(frame_, spotted_).ok())
+    if (sp->spotter && spot(*sp->spotter, frame_, spotted_, sp->spot_errors, "own speech", sp->seat))
       for (const auto& w : spotted_)
         if (on_spoken) on_spoken(sp->seat, symbol::Symbol::say(static_cast<std::uint16_t>(w.token)));
   }
@@ -304,7 +320,7 @@ void SiteVoice::playback_frame(std::int64_t now_us) {
     worst_lateness = std::max(worst_lateness, l->buffer.lateness_p95_ms());
     ++l->frames;
     spotted_.clear();
-    if (l->spotter && l->spotter->process(frame_, spotted_).ok())
+    if (l->spotter && spot(*l->spotter, frame_, spotted_, l->spot_errors, "voice as heard", seat))
       for (const auto& w : spotted_) l->heard.push_back({static_cast<std::uint16_t>(w.token), shown});
   }
   motion_delay_.update(worst_lateness, voice::kFrameMs);
@@ -395,6 +411,14 @@ std::string SiteVoice::summary(double seconds) const {
     s += line;
   }
   // Onsets as monotonic microseconds, for tools/voice_delay.sh to pair across processes.
+  for (const auto& sp : speakers_)
+    if (sp->spot_errors > 0)
+      s += "voice: seat " + std::to_string(sp->seat) + ": " + std::to_string(sp->spot_errors) +
+           " frames of its speech not spotted (the spotter failed)\n";
+  for (const auto& [seat, l] : listeners_)
+    if (l->spot_errors > 0)
+      s += "voice: heard seat " + std::to_string(seat) + ": " + std::to_string(l->spot_errors) +
+           " frames not spotted (the spotter failed)\n";
   for (const auto& [seat, times] : onsets_sent_) {
     s += "voice: onsets sent by seat " + std::to_string(seat);
     for (const auto t : times) s += " " + std::to_string(t);

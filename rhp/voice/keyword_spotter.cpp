@@ -137,7 +137,13 @@ struct KeywordSpotter::Impl {
   std::array<Sample, kFrameSamples> partial{};
   std::size_t partial_count = 0;
   std::int64_t frames_fed = 0;  // 20 ms frames seen
-  bool in_utt = false;
+  bool in_utt = false;          // the VAD's utterance is being fed
+  // The decoder's utterance is open: set right after a successful
+  // ps_start_utt, cleared right after ps_end_utt. Kept apart from in_utt since
+  // the extra passes open and close it again, and one failing midway (a
+  // ps_process_raw error) must not leave it open for good (every later start
+  // would fail, and ~Impl would not end it).
+  bool decoder_open = false;
   // The current utterance's audio (grammar mode), for the warm-up's second decode.
   std::vector<Sample> utt_audio;
   bool warmed_up = false;
@@ -150,16 +156,29 @@ struct KeywordSpotter::Impl {
   // is ended first: ps_free does not free an open utterance's search state
   // (LeakSanitizer found 48 bytes from sphinxbase in such a site).
   ~Impl() {
-    if (in_utt && ps) ps_end_utt(ps.get());
+    if (decoder_open && ps) ps_end_utt(ps.get());
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
   double now_s() const { return static_cast<double>(frames_fed) * kFrameMs / 1000.0; }
 
+  // ps_start_utt / ps_end_utt, tracking decoder_open. An utterance a failed
+  // pass left open is ended first.
+  bool open_decoder() {
+    if (decoder_open) close_decoder();
+    if (ps_start_utt(ps.get()) < 0) return false;
+    decoder_open = true;
+    return true;
+  }
+  bool close_decoder() {
+    if (!decoder_open) return true;
+    decoder_open = false;
+    return ps_end_utt(ps.get()) >= 0;
+  }
+
   Status start_utt() {
-    if (ps_start_utt(ps.get()) < 0)
-      return fail("keyword spotter: cannot start an utterance at " + time_text());
+    if (!open_decoder()) return fail("keyword spotter: cannot start an utterance at " + time_text());
     in_utt = true;
     utt_samples = 0;
     utt_audio.clear();
@@ -239,16 +258,15 @@ struct KeywordSpotter::Impl {
   Status end_grammar_utt(std::vector<SpottedWord>& out) {
     if (!in_utt) return {};
     in_utt = false;
-    if (ps_end_utt(ps.get()) < 0)
+    if (!close_decoder())
       return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     if (static_cast<double>(utt_samples) / kSampleRate < config.min_utterance_s) return {};
     if (utt_voiced_frames < kMinVoicedFrames) return {};
     if (config.batch_cmn) {
       // The whole utterance again in one call marked full: the model's batch
       // CMN then normalises it by its own mean, not by what came before.
-      if (ps_start_utt(ps.get()) < 0 ||
-          ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, TRUE) < 0 ||
-          ps_end_utt(ps.get()) < 0)
+      if (!open_decoder() || ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, TRUE) < 0 ||
+          !close_decoder())
         return fail("keyword spotter: the decoder failed on the utterance's batch pass at " + time_text());
       warmed_up = true;
     } else if (!warmed_up || config.second_pass) {
@@ -256,9 +274,9 @@ struct KeywordSpotter::Impl {
         // The first utterance again once the live CMN has seen it (kWarmUpPasses).
         const int passes = warmed_up ? 1 : kWarmUpPasses;
         for (int pass = 0; pass < passes; ++pass) {
-          if (ps_start_utt(ps.get()) < 0 ||
+          if (!open_decoder() ||
               ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, FALSE) < 0 ||
-              ps_end_utt(ps.get()) < 0)
+              !close_decoder())
             return fail("keyword spotter: the decoder failed on the utterance's second pass at " +
                         time_text());
         }
@@ -339,7 +357,7 @@ struct KeywordSpotter::Impl {
     }
     // Restart so the same detection is not reported again.
     in_utt = false;
-    if (ps_end_utt(ps.get()) < 0)
+    if (!close_decoder())
       return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     utt_start_sample = frames_fed * static_cast<std::int64_t>(kFrameSamples);
     return start_utt();
@@ -375,7 +393,7 @@ struct KeywordSpotter::Impl {
       return end_grammar_utt(out);
     } else if (was && !now && in_utt) {
       in_utt = false;
-      if (ps_end_utt(ps.get()) < 0)
+      if (!close_decoder())
         st = fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     }
     ++frames_fed;
@@ -600,7 +618,7 @@ Status KeywordSpotter::flush(std::vector<SpottedWord>& out) {
   if (!m.in_utt) return {};
   if (m.config.mode == SpotterMode::grammar) return m.end_grammar_utt(out);
   m.in_utt = false;
-  if (ps_end_utt(m.ps.get()) < 0)
+  if (!m.close_decoder())
     return fail("keyword spotter: the decoder failed to end the utterance at " + m.time_text());
   return {};
 }
