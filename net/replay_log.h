@@ -71,6 +71,9 @@ class ReplayWriter {
   Status end(std::int32_t last_tick, std::uint64_t checksum);
 
   const std::string& path() const { return path_; }
+  // A write failed: the file is broken and every later call fails. Until then
+  // an error refused only the record asked for (a voice frame over the limit).
+  bool failed() const { return !error_.empty(); }
 
  private:
   ReplayWriter(std::FILE* file, std::string path);

@@ -80,7 +80,19 @@ void SimWorld::end_replay() {
 }
 
 void SimWorld::record_voice(int seat, std::span<const std::uint8_t> frame) {
-  if (replay_) record_problem(replay_->voice(static_cast<std::uint8_t>(seat), frame));
+  if (!replay_ || !record_voice_) return;
+  const Status st = replay_->voice(static_cast<std::uint8_t>(seat), frame);
+  if (st.ok()) return;
+  if (replay_->failed()) {
+    record_problem(st);
+    return;
+  }
+  // Refused, but the file is sound (kMaxReplayVoiceFrames reached, a bad
+  // frame): the commands are the replay and voice an extra, so only voice
+  // stops, said once.
+  std::fprintf(stderr, "rhp: the replay records no more voice (the game's commands still go in): %s\n",
+               st.error().message.c_str());
+  record_voice_ = false;
 }
 
 void SimWorld::record_problem(const Status& st) {

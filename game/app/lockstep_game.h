@@ -40,7 +40,10 @@ class SimWorld final : public net::World {
     checksum_lines_ = checksum_lines;
   }
   // Every tick run and every state loaded go into this replay (nullptr: none).
-  void set_replay(std::unique_ptr<net::ReplayWriter> replay) { replay_ = std::move(replay); }
+  void set_replay(std::unique_ptr<net::ReplayWriter> replay) {
+    replay_ = std::move(replay);
+    record_voice_ = true;
+  }
   // Closes the replay with the last tick and checksum.
   void end_replay();
   // A voice frame this site sent or heard goes into the replay too.
@@ -67,6 +70,7 @@ class SimWorld final : public net::World {
 
   std::unique_ptr<PlaySession> session_;
   std::unique_ptr<net::ReplayWriter> replay_;
+  bool record_voice_ = true;  // false once the replay refused a voice frame
   std::FILE* transcript_ = nullptr;
   bool checksum_lines_ = false;  // the sim checksum every second, in the transcript
   std::int32_t printed_ = 0;
