@@ -104,10 +104,11 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
                   [](const std::string& w) { return w.find('{') != std::string::npos; }))
     v->names_ = std::move(names);
   v->log_ = log;
-  v->muted_.assign(net::kMaxSeats, false);
+  v->muted_by_option_.assign(net::kMaxSeats, false);
   for (const int seat : options.mute)
     if (seat >= 0 && seat < static_cast<int>(net::kMaxSeats))
-      v->muted_[static_cast<std::size_t>(seat)] = true;
+      v->muted_by_option_[static_cast<std::size_t>(seat)] = true;
+  v->muted_ = v->muted_by_option_;
   const bool off = options.mode == "off";
   if (!off && options.mode != "open-mic" && options.mode != "push-to-talk")
     return fail("--voice " + options.mode + ": the modes are open-mic, push-to-talk and off");
@@ -124,6 +125,9 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
         if (!exists) continue;
         auto clip = voice::read_wav(path);
         if (!clip.ok()) return fail("--bot-voice: " + clip.error().message);
+        // An empty clip would make speak() succeed saying nothing: the word
+        // would then go neither by voice nor as a command.
+        if (clip.value().empty()) return fail("--bot-voice: " + path + " has no samples");
         v->bot_clips_[static_cast<std::uint16_t>(t)] = std::move(clip).value();
         break;
       }
@@ -208,7 +212,10 @@ void SiteVoice::set_talk_key(bool held) {
 }
 
 void SiteVoice::set_muted(int seat, bool muted) {
-  if (seat >= 0 && seat < static_cast<int>(muted_.size())) muted_[static_cast<std::size_t>(seat)] = muted;
+  if (seat < 0 || seat >= static_cast<int>(muted_.size())) return;
+  // A seat --mute muted stays muted whatever the key does.
+  const auto s = static_cast<std::size_t>(seat);
+  muted_[s] = muted || muted_by_option_[s];
 }
 
 float SiteVoice::mouth(int seat) const {
@@ -230,6 +237,7 @@ SiteVoice::Listener* SiteVoice::listener(int seat) {
   // moves in ticks of 33 ms, so tighter would chop words.
   jc.min_voice_delay_ms = 15.0;
   jc.realign_ms = 25.0;
+  jc.tick_ms = kTickMs;  // the lockstep's tick, not the buffer's own default
   auto buffer = voice::JitterBuffer::create(jc);
   if (!buffer.ok()) return nullptr;
   auto l = std::make_unique<Listener>(seat, std::move(buffer).value());
@@ -321,7 +329,8 @@ void SiteVoice::playback_frame(std::int64_t now_us) {
     ++l->frames;
     spotted_.clear();
     if (l->spotter && spot(*l->spotter, frame_, spotted_, l->spot_errors, "voice as heard", seat))
-      for (const auto& w : spotted_) l->heard.push_back({static_cast<std::uint16_t>(w.token), shown});
+      for (const auto& w : spotted_)
+        if (l->heard.size() < kMaxSaidKept) l->heard.push_back({static_cast<std::uint16_t>(w.token), shown});
   }
   motion_delay_.update(worst_lateness, voice::kFrameMs);
   if (device_ != nullptr) device_->write(mix_);
@@ -444,23 +453,46 @@ Status SiteVoice::finish() {
 }
 
 Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& replay) {
+  // Frames are decoded per seat in the order they were spoken, not the order
+  // they reached the recording site (Opus decodes each frame from the state
+  // the previous one left): sorted by (seat, tick, sequence) first.
+  struct Spoken {
+    int seat;
+    std::int32_t tick;
+    std::uint16_t sequence;
+    voice::VoicePacket packet;
+  };
+  std::vector<Spoken> spoken;
+  spoken.reserve(replay.voice.size());
+  std::size_t decoded = 0, skipped = 0, too_late = 0;
+  for (const auto& v : replay.voice) {
+    voice::VoicePacket packet;
+    if (!voice::decode_voice_packet(v.frame, packet).ok()) {
+      ++skipped;
+      continue;
+    }
+    const std::int32_t tick = packet.tick;
+    const std::uint16_t sequence = packet.sequence;
+    spoken.push_back({v.seat, tick, sequence, std::move(packet)});
+  }
+  std::stable_sort(spoken.begin(), spoken.end(), [](const Spoken& a, const Spoken& b) {
+    return std::tie(a.seat, a.tick, a.sequence) < std::tie(b.seat, b.tick, b.sequence);
+  });
   std::map<int, voice::VoiceDecoder> decoders;
   // (seat, sequence, tick): a frame recorded twice plays once (the tick tells a wrapped sequence apart).
   std::set<std::tuple<int, std::uint16_t, std::int32_t>> seen;
   std::vector<voice::Sample> out, frame(voice::kFrameSamples);
-  voice::VoicePacket packet;
-  std::size_t decoded = 0, skipped = 0;
-  for (const auto& v : replay.voice) {
-    if (!voice::decode_voice_packet(v.frame, packet).ok() ||
-        !seen.insert({v.seat, packet.sequence, packet.tick}).second) {
+  for (const auto& s : spoken) {
+    const voice::VoicePacket& packet = s.packet;
+    if (!seen.insert({s.seat, packet.sequence, packet.tick}).second) {
       ++skipped;
       continue;
     }
-    auto it = decoders.find(v.seat);
+    auto it = decoders.find(s.seat);
     if (it == decoders.end()) {
       auto d = voice::VoiceDecoder::create();
       if (!d.ok()) return d.error();
-      it = decoders.emplace(v.seat, std::move(d).value()).first;
+      it = decoders.emplace(s.seat, std::move(d).value()).first;
     }
     if (!it->second.decode(packet.opus, frame).ok()) {
       ++skipped;
@@ -468,7 +500,10 @@ Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& repl
     }
     const auto at = static_cast<std::size_t>(
         std::llround(packet.spoken_at() * voice::kSampleRate / static_cast<double>(net::kTicksPerSecond)));
-    if (at + frame.size() > kMaxOutputSamples) continue;
+    if (at + frame.size() > kMaxOutputSamples) {
+      ++too_late;
+      continue;
+    }
     if (out.size() < at + frame.size()) out.resize(at + frame.size(), 0);
     for (std::size_t i = 0; i < frame.size(); ++i)
       out[at + i] = static_cast<voice::Sample>(std::clamp(out[at + i] + frame[i], -32768, 32767));
@@ -476,6 +511,10 @@ Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& repl
   }
   if (decoded == 0 && skipped > 0)
     return fail("the replay's " + std::to_string(skipped) + " voice frames do not decode");
+  if (too_late > 0)
+    log_warn("voice", "the replay's voice track stops at " +
+                          std::to_string(static_cast<int>(voice::kMaxWavSeconds)) +
+                          " s: " + std::to_string(too_late) + " frames spoken later are left out");
   return out;
 }
 

@@ -92,7 +92,8 @@ class SiteVoice {
   std::map<std::uint16_t, std::vector<voice::Sample>> bot_clips_;  // by token
   std::vector<std::unique_ptr<Speaker>> speakers_;
   std::map<int, std::unique_ptr<Listener>> listeners_;
-  std::vector<bool> muted_;
+  std::vector<bool> muted_;            // not played here: by --mute, or by the mute key (set_muted)
+  std::vector<bool> muted_by_option_;  // by --mute alone, which the mute key does not undo
   voice::MotionDelay motion_delay_;
   std::int64_t start_us_ = 0;
   std::int64_t next_frame_us_ = 0;

@@ -131,5 +131,83 @@ TEST(SiteVoice, FramesCaughtUpLateCarryTheTickTheyWereSpokenOn) {
   }
 }
 
+TEST(SiteVoice, RefusesAnEmptyBotClipNamingIt) {
+  Room room;
+  const std::string dir = temp_path("bots");
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(voice::write_wav(dir + "/A.wav", voice::testing::tone(0.2, -12.0)).ok());
+  ASSERT_TRUE(voice::write_wav(dir + "/B.wav", {}).ok());
+  VoiceOptions o;
+  o.input = "none";
+  o.output = "none";
+  o.bot_voice = dir;
+  auto created = SiteVoice::create(o, room.site(), kWords, kNames, {0}, -1, stderr);
+  std::filesystem::remove_all(dir);
+  ASSERT_FALSE(created.ok());
+  EXPECT_EQ(created.error().message, "--bot-voice: " + dir + "/B.wav has no samples");
+}
+
+TEST(SiteVoice, TheMuteKeyDoesNotUnmuteASeatMutedByTheOption) {
+  Room room;
+  VoiceOptions o;
+  o.input = "none";
+  o.output = "none";
+  o.mute = {1};
+  auto created = SiteVoice::create(o, room.site(), kWords, kNames, {0}, 0, stderr);
+  ASSERT_TRUE(created.ok()) << created.error().message;
+  SiteVoice& v = *created.value();
+  v.set_muted(1, true);   // the mute key: others muted ...
+  v.set_muted(1, false);  // ... and back
+  // Seat 1 speaks one frame; the host relays it to site 0.
+  std::vector<voice::Sample> pcm(voice::kFrameSamples, 0);
+  auto encoder = voice::VoiceEncoder::create();
+  ASSERT_TRUE(encoder.ok());
+  voice::VoicePacket p;
+  p.tick = 60;
+  ASSERT_TRUE(encoder.value().encode(pcm, p.opus).ok());
+  std::vector<std::uint8_t> bytes;
+  voice::encode_voice_packet(p, bytes);
+  ASSERT_TRUE(room.sites[1]->site->send_voice(1, bytes));
+  for (int i = 0; i < 3; ++i) {
+    room.now_us += net::kTickUs;
+    room.host->update();
+    for (auto& s : room.sites) s->site->update();
+  }
+  v.update();
+  EXPECT_THAT(v.summary(1.0), HasSubstr("voice: 1 frames of muted seats not played"));
+}
+
+// Opus decodes each frame from the state the one before left, so a seat's
+// frames must be decoded in the order spoken, whatever order they were recorded in.
+TEST(RenderReplayVoice, DecodesEachSeatsFramesInTheOrderSpoken) {
+  auto encoder = voice::VoiceEncoder::create();
+  ASSERT_TRUE(encoder.ok());
+  const std::vector<voice::Sample> speech = voice::testing::tone(0.4, -12.0, 300.0);
+  net::Replay in_order;
+  for (std::size_t f = 0; f * voice::kFrameSamples < speech.size(); ++f) {
+    voice::VoicePacket p;
+    p.sequence = static_cast<std::uint16_t>(f);
+    p.tick = static_cast<std::int32_t>(f * 6 / 10);  // 0.6 ticks a frame
+    p.tick_fraction = static_cast<std::uint8_t>((f * 6 % 10) * 256 / 10);
+    ASSERT_TRUE(encoder.value()
+                    .encode(std::span<const voice::Sample>(speech).subspan(f * voice::kFrameSamples,
+                                                                           voice::kFrameSamples),
+                            p.opus)
+                    .ok());
+    net::Replay::VoiceFrame vf;
+    vf.seat = 1;
+    voice::encode_voice_packet(p, vf.frame);
+    in_order.voice.push_back(vf);
+  }
+  net::Replay shuffled = in_order;
+  std::swap(shuffled.voice[3], shuffled.voice[4]);  // one frame overtook another on the network
+  std::swap(shuffled.voice[10], shuffled.voice[12]);
+  auto a = render_replay_voice(in_order);
+  auto b = render_replay_voice(shuffled);
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_EQ(a.value(), b.value());
+}
+
 }  // namespace
 }  // namespace rhp::app
