@@ -5,8 +5,10 @@
 // and a site in one process, the site connecting to it over loopback UDP.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -297,7 +299,7 @@ class NetWindowGame final : public WindowGame {
 class ReplayWindowGame final : public WindowGame {
  public:
   ReplayWindowGame(const net::Replay& replay, std::unique_ptr<SimWorld> world, int view)
-      : replay_(replay), world_(std::move(world)), view_(view), start_us_(net::steady_clock_us()) {
+      : replay_(replay), world_(std::move(world)), view_(view) {
     // The recorded voices, as one track from tick 0, played in step with the ticks.
     if (replay_.voice.empty()) return;
     auto track = render_replay_voice(replay_);
@@ -312,19 +314,14 @@ class ReplayWindowGame final : public WindowGame {
     audio_ = std::move(audio).value();
   }
   void update() override {
-    const std::int64_t elapsed_us = net::steady_clock_us() - start_us_;
+    // The clock starts at the first update, not at construction: opening the
+    // audio device can take a second, which would otherwise be played at once.
+    const std::int64_t now_us = net::steady_clock_us();
+    if (start_us_ < 0) start_us_ = now_us;
+    const std::int64_t elapsed_us = now_us - start_us_;
     const auto due = static_cast<std::int32_t>(elapsed_us / net::kTickUs);
     while (!over() && played_ < due) step();
-    if (audio_ != nullptr && !over()) {
-      // Keep the device a few frames ahead of the replay's clock; its own latency is the rest.
-      const auto until =
-          std::min(voice_track_.size(),
-                   static_cast<std::size_t>((elapsed_us + kVoiceLeadUs) * voice::kSampleRate / 1'000'000));
-      if (until > voice_at_) {
-        audio_->write(std::span<const voice::Sample>(voice_track_).subspan(voice_at_, until - voice_at_));
-        voice_at_ = until;
-      }
-    }
+    if (audio_ != nullptr && !over()) write_voice(elapsed_us);
   }
   SimWorld* world() override { return world_.get(); }
   int local_seat() const override { return -1; }
@@ -358,10 +355,36 @@ class ReplayWindowGame final : public WindowGame {
     world_->advance(t, tick_);
   }
 
+  // The voice track follows the tick shown (a replay may start from a state
+  // at tick S, and its ticks jump at every state), not the wall clock since
+  // tick 0: the device is kept kVoiceLeadUs ahead of the shown tick's sample,
+  // seeking when the tick jumps, and never given more than its ring holds.
+  void write_voice(std::int64_t elapsed_us) {
+    const double into_tick = std::clamp(
+        static_cast<double>(elapsed_us - static_cast<std::int64_t>(played_) * net::kTickUs) / net::kTickUs,
+        0.0, 1.0);
+    const double shown = static_cast<double>(world_->tick()) + into_tick;
+    const auto tick_to_sample = [](double tick) {
+      return static_cast<std::int64_t>(std::llround(tick * voice::kSampleRate / net::kTicksPerSecond));
+    };
+    const std::int64_t at = tick_to_sample(shown);
+    const std::int64_t lead = kVoiceLeadUs * voice::kSampleRate / 1'000'000;
+    const auto written = static_cast<std::int64_t>(voice_at_);
+    if (written < at || written > at + kMaxVoiceAheadSamples)
+      voice_at_ = static_cast<std::size_t>(std::max<std::int64_t>(0, at));  // a jump: seek
+    const auto until =
+        std::min({voice_track_.size(), static_cast<std::size_t>(std::max<std::int64_t>(0, at + lead)),
+                  voice_at_ + static_cast<std::size_t>(kMaxVoiceAheadSamples)});
+    if (until > voice_at_) {
+      audio_->write(std::span<const voice::Sample>(voice_track_).subspan(voice_at_, until - voice_at_));
+      voice_at_ = until;
+    }
+  }
+
   const net::Replay& replay_;
   std::unique_ptr<SimWorld> world_;
   int view_;
-  std::int64_t start_us_;
+  std::int64_t start_us_ = -1;  // at the first update
   std::int32_t played_ = 0;
   std::size_t segment_ = 0;
   std::size_t next_ = 0;
@@ -369,6 +392,8 @@ class ReplayWindowGame final : public WindowGame {
   std::vector<net::TurnCommand> tick_;
   std::string failure_;
   static constexpr std::int64_t kVoiceLeadUs = 60'000;
+  // Under the device's half-second ring, with room for what it still holds.
+  static constexpr std::int64_t kMaxVoiceAheadSamples = voice::kSampleRate / 4;
   std::vector<voice::Sample> voice_track_;
   std::unique_ptr<AudioDevice> audio_;
   std::size_t voice_at_ = 0;
