@@ -40,9 +40,9 @@ class TickWorld final : public net::World {
 
 net::Fingerprint fingerprint() { return {"test-build", 1, 2, 3}; }
 
-// Two sites on a loopback network, on a virtual clock: the lockstep's
-// expected command tick stands still while SiteVoice's audio clock (the
-// steady clock) runs, so a frame's tick shows only what SiteVoice adds.
+// Two sites on a loopback network. Their clock is the steady clock (as a
+// real site's, which SiteVoice's audio clock also reads) pushed ahead by the
+// ticks stepped to get the game going.
 struct Room {
   Room() {
     net::HostConfig hc;
@@ -65,13 +65,13 @@ struct Room {
           clock());
     }
     for (int i = 0; i < 60; ++i) {
-      now_us += net::kTickUs;
+      ahead_us += net::kTickUs;
       host->update();
       for (auto& s : sites) s->site->update();
     }
   }
   net::Clock clock() {
-    return [this] { return now_us; };
+    return [this] { return net::steady_clock_us() + ahead_us; };
   }
   net::LockstepSite& site() { return *sites[0]->site; }
 
@@ -80,7 +80,7 @@ struct Room {
     TickWorld world;
     std::unique_ptr<net::LockstepSite> site;
   };
-  std::int64_t now_us = 0;
+  std::int64_t ahead_us = 0;
   net::LoopbackNetwork network;
   std::unique_ptr<net::Transport> host_transport;
   TickWorld host_world;
@@ -104,8 +104,11 @@ TEST(SiteVoice, FramesCaughtUpLateCarryTheTickTheyWereSpokenOn) {
   std::size_t first = 0;
   while (first < speech.size() && std::abs(speech[first]) < 1000) ++first;
   speech.erase(speech.begin(), speech.begin() + static_cast<std::ptrdiff_t>(first));
+  // Three quiet frames first: the sender's noise floor starts at the first frame's level.
+  std::vector<voice::Sample> audio = voice::testing::noise(0.06, -60.0);
+  voice::testing::append(audio, speech);
   const std::string input = temp_path("input.wav");
-  ASSERT_TRUE(voice::write_wav(input, speech).ok());
+  ASSERT_TRUE(voice::write_wav(input, audio).ok());
 
   VoiceOptions o;
   o.input = input;
@@ -118,8 +121,9 @@ TEST(SiteVoice, FramesCaughtUpLateCarryTheTickTheyWereSpokenOn) {
     voice::VoicePacket p;
     if (seat == 0 && voice::decode_voice_packet(frame, p).ok()) sent.push_back(p);
   };
-  // A loop hitch: the frames due meanwhile are all captured by one update.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // A loop hitch: the ~7 frames due meanwhile are all captured by one update
+  // (under the 200 ms after which SiteVoice skips instead of catching up).
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
   v.update();
   std::filesystem::remove(input);
 
@@ -169,7 +173,7 @@ TEST(SiteVoice, TheMuteKeyDoesNotUnmuteASeatMutedByTheOption) {
   voice::encode_voice_packet(p, bytes);
   ASSERT_TRUE(room.sites[1]->site->send_voice(1, bytes));
   for (int i = 0; i < 3; ++i) {
-    room.now_us += net::kTickUs;
+    room.ahead_us += net::kTickUs;
     room.host->update();
     for (auto& s : room.sites) s->site->update();
   }
