@@ -6,6 +6,7 @@
 #include <set>
 #include <tuple>
 
+#include "rhp/core/log.h"
 #include "rhp/voice/wav_file.h"
 
 namespace rhp::app {
@@ -31,6 +32,19 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
 
+// Runs `spotter` over `frame`; false when it failed. A failing spotter fails
+// every frame after, so only its first error is said (on the log, `whose`
+// naming the stream); the rest are counted for the summary.
+bool spot(voice::KeywordSpotter& spotter, std::span<const voice::Sample> frame,
+          std::vector<voice::SpottedWord>& out, std::uint64_t& errors, const char* whose, int seat) {
+  const Status st = spotter.process(frame, out);
+  if (st.ok()) return true;
+  if (errors++ == 0)
+    log_warn("voice", std::string("spotting seat ") + std::to_string(seat) + "'s " + whose +
+                          " failed (its words are not spotted while it does): " + st.error().message);
+  return false;
+}
+
 }  // namespace
 
 struct SiteVoice::Speaker {
@@ -42,6 +56,7 @@ struct SiteVoice::Speaker {
   voice::MouthFromLoudness mouth{voice::MouthConfig{}};
   const std::vector<voice::Sample>* clip = nullptr;  // a bot's word being spoken
   std::size_t clip_at = 0;
+  std::uint64_t spot_errors = 0;
 };
 
 struct SiteVoice::Listener {
@@ -57,6 +72,7 @@ struct SiteVoice::Listener {
   std::vector<Heard> heard;
   std::uint64_t frames = 0;
   bool was_voice = false;
+  std::uint64_t spot_errors = 0;
 };
 
 namespace {
@@ -88,10 +104,11 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
                   [](const std::string& w) { return w.find('{') != std::string::npos; }))
     v->names_ = std::move(names);
   v->log_ = log;
-  v->muted_.assign(net::kMaxSeats, false);
+  v->muted_by_option_.assign(net::kMaxSeats, false);
   for (const int seat : options.mute)
     if (seat >= 0 && seat < static_cast<int>(net::kMaxSeats))
-      v->muted_[static_cast<std::size_t>(seat)] = true;
+      v->muted_by_option_[static_cast<std::size_t>(seat)] = true;
+  v->muted_ = v->muted_by_option_;
   const bool off = options.mode == "off";
   if (!off && options.mode != "open-mic" && options.mode != "push-to-talk")
     return fail("--voice " + options.mode + ": the modes are open-mic, push-to-talk and off");
@@ -101,9 +118,16 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
     for (std::size_t t = 0; t < v->words_.size(); ++t) {
       for (const std::string& name : {v->words_[t], std::to_string(t)}) {
         const std::string path = options.bot_voice + "/" + name + ".wav";
-        if (!std::filesystem::exists(path)) continue;
+        std::error_code ec;
+        // The error_code overload: this runs on the voice-opening thread, where a throw would end the game.
+        const bool exists = std::filesystem::exists(path, ec);
+        if (ec) return fail("--bot-voice: cannot look for " + path + ": " + ec.message());
+        if (!exists) continue;
         auto clip = voice::read_wav(path);
         if (!clip.ok()) return fail("--bot-voice: " + clip.error().message);
+        // An empty clip would make speak() succeed saying nothing: the word
+        // would then go neither by voice nor as a command.
+        if (clip.value().empty()) return fail("--bot-voice: " + path + " has no samples");
         v->bot_clips_[static_cast<std::uint16_t>(t)] = std::move(clip).value();
         break;
       }
@@ -124,6 +148,7 @@ Expected<std::unique_ptr<SiteVoice>> SiteVoice::create(const VoiceOptions& optio
     auto device = AudioDevice::open(want_mic, want_speakers);
     if (device.ok()) {
       v->device_ = std::move(device).value();
+      v->mic_ = want_mic;
     } else {
       std::fprintf(log, "rhp: voice: %s; the game goes on without it%s\n", device.error().message.c_str(),
                    want_mic ? " (this site is not heard)" : " (voices are received but not heard here)");
@@ -187,7 +212,10 @@ void SiteVoice::set_talk_key(bool held) {
 }
 
 void SiteVoice::set_muted(int seat, bool muted) {
-  if (seat >= 0 && seat < static_cast<int>(muted_.size())) muted_[static_cast<std::size_t>(seat)] = muted;
+  if (seat < 0 || seat >= static_cast<int>(muted_.size())) return;
+  // A seat --mute muted stays muted whatever the key does.
+  const auto s = static_cast<std::size_t>(seat);
+  muted_[s] = muted || muted_by_option_[s];
 }
 
 float SiteVoice::mouth(int seat) const {
@@ -209,6 +237,7 @@ SiteVoice::Listener* SiteVoice::listener(int seat) {
   // moves in ticks of 33 ms, so tighter would chop words.
   jc.min_voice_delay_ms = 15.0;
   jc.realign_ms = 25.0;
+  jc.tick_ms = kTickMs;  // the lockstep's tick, not the buffer's own default
   auto buffer = voice::JitterBuffer::create(jc);
   if (!buffer.ok()) return nullptr;
   auto l = std::make_unique<Listener>(seat, std::move(buffer).value());
@@ -237,10 +266,17 @@ void SiteVoice::receive() {
 }
 
 void SiteVoice::capture_frame(std::int64_t now_us) {
+  // A frame caught up after a loop hitch was spoken when it was due, not now:
+  // its tick goes back by its lateness (as playback_frame's `late_ms`), so the
+  // frames of one catch-up do not all leave with the same tick.
+  const double late_ms = static_cast<double>(net::steady_clock_us() - now_us) / 1000.0;
+  const double spoken_at = std::max(0.0, site_->expected_command_tick() - late_ms / kTickMs);
   for (auto& sp : speakers_) {
     std::fill(frame_.begin(), frame_.end(), voice::Sample{0});
     if (sp->person) {
-      if (device_ != nullptr) {
+      // The device may be open for the speakers only (--voice-input FILE with
+      // the default --voice-output device): then the person speaks the file.
+      if (mic_) {
         device_->read(frame_);
       } else if (input_at_ < input_wav_.size()) {
         const std::size_t n = std::min(frame_.size(), input_wav_.size() - input_at_);
@@ -254,7 +290,7 @@ void SiteVoice::capture_frame(std::int64_t now_us) {
       if (sp->clip_at >= sp->clip->size()) sp->clip = nullptr;
     }
     sp->mouth.update(frame_);
-    if (sp->sender.push(frame_, site_->expected_command_tick(), sent_).ok())
+    if (sp->sender.push(frame_, spoken_at, sent_).ok())
       for (std::size_t i = 0; i < sent_.count; ++i) {
         // The first packet of a talkspurt carries the oldest pre-roll frame, captured count - 1 frames ago.
         auto& onsets = onsets_sent_[sp->seat];
@@ -265,7 +301,7 @@ void SiteVoice::capture_frame(std::int64_t now_us) {
       }
     // The words this site says become its say symbols.
     spotted_.clear();
-    if (sp->spotter && sp->spotter->process(frame_, spotted_).ok())
+    if (sp->spotter && spot(*sp->spotter, frame_, spotted_, sp->spot_errors, "own speech", sp->seat))
       for (const auto& w : spotted_)
         if (on_spoken) on_spoken(sp->seat, symbol::Symbol::say(static_cast<std::uint16_t>(w.token)));
   }
@@ -292,8 +328,9 @@ void SiteVoice::playback_frame(std::int64_t now_us) {
     worst_lateness = std::max(worst_lateness, l->buffer.lateness_p95_ms());
     ++l->frames;
     spotted_.clear();
-    if (l->spotter && l->spotter->process(frame_, spotted_).ok())
-      for (const auto& w : spotted_) l->heard.push_back({static_cast<std::uint16_t>(w.token), shown});
+    if (l->spotter && spot(*l->spotter, frame_, spotted_, l->spot_errors, "voice as heard", seat))
+      for (const auto& w : spotted_)
+        if (l->heard.size() < kMaxSaidKept) l->heard.push_back({static_cast<std::uint16_t>(w.token), shown});
   }
   motion_delay_.update(worst_lateness, voice::kFrameMs);
   if (device_ != nullptr) device_->write(mix_);
@@ -383,6 +420,14 @@ std::string SiteVoice::summary(double seconds) const {
     s += line;
   }
   // Onsets as monotonic microseconds, for tools/voice_delay.sh to pair across processes.
+  for (const auto& sp : speakers_)
+    if (sp->spot_errors > 0)
+      s += "voice: seat " + std::to_string(sp->seat) + ": " + std::to_string(sp->spot_errors) +
+           " frames of its speech not spotted (the spotter failed)\n";
+  for (const auto& [seat, l] : listeners_)
+    if (l->spot_errors > 0)
+      s += "voice: heard seat " + std::to_string(seat) + ": " + std::to_string(l->spot_errors) +
+           " frames not spotted (the spotter failed)\n";
   for (const auto& [seat, times] : onsets_sent_) {
     s += "voice: onsets sent by seat " + std::to_string(seat);
     for (const auto t : times) s += " " + std::to_string(t);
@@ -408,23 +453,46 @@ Status SiteVoice::finish() {
 }
 
 Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& replay) {
+  // Frames are decoded per seat in the order they were spoken, not the order
+  // they reached the recording site (Opus decodes each frame from the state
+  // the previous one left): sorted by (seat, tick, sequence) first.
+  struct Spoken {
+    int seat;
+    std::int32_t tick;
+    std::uint16_t sequence;
+    voice::VoicePacket packet;
+  };
+  std::vector<Spoken> spoken;
+  spoken.reserve(replay.voice.size());
+  std::size_t decoded = 0, skipped = 0, too_late = 0;
+  for (const auto& v : replay.voice) {
+    voice::VoicePacket packet;
+    if (!voice::decode_voice_packet(v.frame, packet).ok()) {
+      ++skipped;
+      continue;
+    }
+    const std::int32_t tick = packet.tick;
+    const std::uint16_t sequence = packet.sequence;
+    spoken.push_back({v.seat, tick, sequence, std::move(packet)});
+  }
+  std::stable_sort(spoken.begin(), spoken.end(), [](const Spoken& a, const Spoken& b) {
+    return std::tie(a.seat, a.tick, a.sequence) < std::tie(b.seat, b.tick, b.sequence);
+  });
   std::map<int, voice::VoiceDecoder> decoders;
   // (seat, sequence, tick): a frame recorded twice plays once (the tick tells a wrapped sequence apart).
   std::set<std::tuple<int, std::uint16_t, std::int32_t>> seen;
   std::vector<voice::Sample> out, frame(voice::kFrameSamples);
-  voice::VoicePacket packet;
-  std::size_t decoded = 0, skipped = 0;
-  for (const auto& v : replay.voice) {
-    if (!voice::decode_voice_packet(v.frame, packet).ok() ||
-        !seen.insert({v.seat, packet.sequence, packet.tick}).second) {
+  for (const auto& s : spoken) {
+    const voice::VoicePacket& packet = s.packet;
+    if (!seen.insert({s.seat, packet.sequence, packet.tick}).second) {
       ++skipped;
       continue;
     }
-    auto it = decoders.find(v.seat);
+    auto it = decoders.find(s.seat);
     if (it == decoders.end()) {
       auto d = voice::VoiceDecoder::create();
       if (!d.ok()) return d.error();
-      it = decoders.emplace(v.seat, std::move(d).value()).first;
+      it = decoders.emplace(s.seat, std::move(d).value()).first;
     }
     if (!it->second.decode(packet.opus, frame).ok()) {
       ++skipped;
@@ -432,7 +500,10 @@ Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& repl
     }
     const auto at = static_cast<std::size_t>(
         std::llround(packet.spoken_at() * voice::kSampleRate / static_cast<double>(net::kTicksPerSecond)));
-    if (at + frame.size() > kMaxOutputSamples) continue;
+    if (at + frame.size() > kMaxOutputSamples) {
+      ++too_late;
+      continue;
+    }
     if (out.size() < at + frame.size()) out.resize(at + frame.size(), 0);
     for (std::size_t i = 0; i < frame.size(); ++i)
       out[at + i] = static_cast<voice::Sample>(std::clamp(out[at + i] + frame[i], -32768, 32767));
@@ -440,6 +511,10 @@ Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& repl
   }
   if (decoded == 0 && skipped > 0)
     return fail("the replay's " + std::to_string(skipped) + " voice frames do not decode");
+  if (too_late > 0)
+    log_warn("voice", "the replay's voice track stops at " +
+                          std::to_string(static_cast<int>(voice::kMaxWavSeconds)) +
+                          " s: " + std::to_string(too_late) + " frames spoken later are left out");
   return out;
 }
 

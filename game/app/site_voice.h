@@ -85,13 +85,15 @@ class SiteVoice {
   std::vector<std::string> names_;
   std::FILE* log_ = nullptr;
   std::unique_ptr<AudioDevice> device_;
+  bool mic_ = false;  // the person speaks into device_ (it was wanted and opened with input)
   std::vector<voice::Sample> input_wav_;
   std::size_t input_at_ = 0;
   std::vector<voice::Sample> output_wav_;
   std::map<std::uint16_t, std::vector<voice::Sample>> bot_clips_;  // by token
   std::vector<std::unique_ptr<Speaker>> speakers_;
   std::map<int, std::unique_ptr<Listener>> listeners_;
-  std::vector<bool> muted_;
+  std::vector<bool> muted_;            // not played here: by --mute, or by the mute key (set_muted)
+  std::vector<bool> muted_by_option_;  // by --mute alone, which the mute key does not undo
   voice::MotionDelay motion_delay_;
   std::int64_t start_us_ = 0;
   std::int64_t next_frame_us_ = 0;

@@ -47,7 +47,17 @@ double zero_crossing_rate(std::span<const Sample> frame) {
 Expected<std::string> dictionary_subset(const std::string& dict, const std::set<std::string>& words) {
   std::ifstream in(dict);
   if (!in) return fail("keyword spotter: cannot read the dictionary " + dict);
-  std::string path = (std::filesystem::temp_directory_path() / "rhp-spotter-XXXXXX").string();
+  // The error_code overloads throughout: a spotter is opened on a thread of
+  // the app's, where an exception would end the program (TMPDIR naming a
+  // file makes temp_directory_path() throw).
+  std::error_code ec;
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path(ec);
+  if (ec) {
+    const char* env = std::getenv("TMPDIR");
+    return fail("keyword spotter: no temporary directory for the dictionary (TMPDIR=" +
+                std::string(env != nullptr ? env : "") + "): " + ec.message());
+  }
+  std::string path = (tmp / "rhp-spotter-XXXXXX").string();
   const int fd = mkstemp(path.data());
   if (fd < 0) return fail("keyword spotter: cannot create a temporary dictionary in " + path);
   close(fd);
@@ -58,7 +68,7 @@ Expected<std::string> dictionary_subset(const std::string& dict, const std::set<
     if (end != std::string::npos && words.contains(line.substr(0, end))) out << line << '\n';
   }
   if (!out) {
-    std::filesystem::remove(path);
+    std::filesystem::remove(path, ec);
     return fail("keyword spotter: cannot write the temporary dictionary " + path);
   }
   return path;
@@ -127,7 +137,13 @@ struct KeywordSpotter::Impl {
   std::array<Sample, kFrameSamples> partial{};
   std::size_t partial_count = 0;
   std::int64_t frames_fed = 0;  // 20 ms frames seen
-  bool in_utt = false;
+  bool in_utt = false;          // the VAD's utterance is being fed
+  // The decoder's utterance is open: set right after a successful
+  // ps_start_utt, cleared right after ps_end_utt. Kept apart from in_utt since
+  // the extra passes open and close it again, and one failing midway (a
+  // ps_process_raw error) must not leave it open for good (every later start
+  // would fail, and ~Impl would not end it).
+  bool decoder_open = false;
   // The current utterance's audio (grammar mode), for the warm-up's second decode.
   std::vector<Sample> utt_audio;
   bool warmed_up = false;
@@ -140,16 +156,29 @@ struct KeywordSpotter::Impl {
   // is ended first: ps_free does not free an open utterance's search state
   // (LeakSanitizer found 48 bytes from sphinxbase in such a site).
   ~Impl() {
-    if (in_utt && ps) ps_end_utt(ps.get());
+    if (decoder_open && ps) ps_end_utt(ps.get());
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
   double now_s() const { return static_cast<double>(frames_fed) * kFrameMs / 1000.0; }
 
+  // ps_start_utt / ps_end_utt, tracking decoder_open. An utterance a failed
+  // pass left open is ended first.
+  bool open_decoder() {
+    if (decoder_open) close_decoder();
+    if (ps_start_utt(ps.get()) < 0) return false;
+    decoder_open = true;
+    return true;
+  }
+  bool close_decoder() {
+    if (!decoder_open) return true;
+    decoder_open = false;
+    return ps_end_utt(ps.get()) >= 0;
+  }
+
   Status start_utt() {
-    if (ps_start_utt(ps.get()) < 0)
-      return fail("keyword spotter: cannot start an utterance at " + time_text());
+    if (!open_decoder()) return fail("keyword spotter: cannot start an utterance at " + time_text());
     in_utt = true;
     utt_samples = 0;
     utt_audio.clear();
@@ -229,16 +258,15 @@ struct KeywordSpotter::Impl {
   Status end_grammar_utt(std::vector<SpottedWord>& out) {
     if (!in_utt) return {};
     in_utt = false;
-    if (ps_end_utt(ps.get()) < 0)
+    if (!close_decoder())
       return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     if (static_cast<double>(utt_samples) / kSampleRate < config.min_utterance_s) return {};
     if (utt_voiced_frames < kMinVoicedFrames) return {};
     if (config.batch_cmn) {
       // The whole utterance again in one call marked full: the model's batch
       // CMN then normalises it by its own mean, not by what came before.
-      if (ps_start_utt(ps.get()) < 0 ||
-          ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, TRUE) < 0 ||
-          ps_end_utt(ps.get()) < 0)
+      if (!open_decoder() || ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, TRUE) < 0 ||
+          !close_decoder())
         return fail("keyword spotter: the decoder failed on the utterance's batch pass at " + time_text());
       warmed_up = true;
     } else if (!warmed_up || config.second_pass) {
@@ -246,9 +274,9 @@ struct KeywordSpotter::Impl {
         // The first utterance again once the live CMN has seen it (kWarmUpPasses).
         const int passes = warmed_up ? 1 : kWarmUpPasses;
         for (int pass = 0; pass < passes; ++pass) {
-          if (ps_start_utt(ps.get()) < 0 ||
+          if (!open_decoder() ||
               ps_process_raw(ps.get(), utt_audio.data(), utt_audio.size(), FALSE, FALSE) < 0 ||
-              ps_end_utt(ps.get()) < 0)
+              !close_decoder())
             return fail("keyword spotter: the decoder failed on the utterance's second pass at " +
                         time_text());
         }
@@ -329,7 +357,7 @@ struct KeywordSpotter::Impl {
     }
     // Restart so the same detection is not reported again.
     in_utt = false;
-    if (ps_end_utt(ps.get()) < 0)
+    if (!close_decoder())
       return fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     utt_start_sample = frames_fed * static_cast<std::int64_t>(kFrameSamples);
     return start_utt();
@@ -365,7 +393,7 @@ struct KeywordSpotter::Impl {
       return end_grammar_utt(out);
     } else if (was && !now && in_utt) {
       in_utt = false;
-      if (ps_end_utt(ps.get()) < 0)
+      if (!close_decoder())
         st = fail("keyword spotter: the decoder failed to end the utterance at " + time_text());
     }
     ++frames_fed;
@@ -425,12 +453,15 @@ Expected<KeywordSpotter> KeywordSpotter::create(std::span<const std::string> phr
   cmd_ln_t* config =
       cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", small_dict.value().c_str(),
                   "-logfn", "/dev/null", "-dither", "yes", nullptr);
+  std::error_code ec;
   if (!config) {
-    std::filesystem::remove(small_dict.value());
+    std::filesystem::remove(small_dict.value(), ec);
     return fail("keyword spotter: PocketSphinx refused its configuration (model " + dir + ")");
   }
   impl->ps.reset(ps_init(config));
-  std::filesystem::remove(small_dict.value());  // read by ps_init
+  // Read by ps_init. A file left behind is only litter in the temporary
+  // directory, not a reason to refuse the spotter.
+  std::filesystem::remove(small_dict.value(), ec);
   // ps_init keeps its own reference (measured under LeakSanitizer: without
   // this free, one configuration leaks per spotter).
   cmd_ln_free_r(config);
@@ -587,7 +618,7 @@ Status KeywordSpotter::flush(std::vector<SpottedWord>& out) {
   if (!m.in_utt) return {};
   if (m.config.mode == SpotterMode::grammar) return m.end_grammar_utt(out);
   m.in_utt = false;
-  if (ps_end_utt(m.ps.get()) < 0)
+  if (!m.close_decoder())
     return fail("keyword spotter: the decoder failed to end the utterance at " + m.time_text());
   return {};
 }
