@@ -5,7 +5,7 @@ add_library(game_app STATIC alloc_counter.cpp asset_dir.cpp bench_command.cpp ca
   lockstep_game.cpp net_bench_command.cpp net_command.cpp play_command.cpp play_session.cpp play_window.cpp
   render_command.cpp render_scene.cpp sim_bench_command.cpp site_assets.cpp
   body_input.cpp capture_bench_command.cpp capture_loop.cpp symbolize_command.cpp vmc_listener.cpp
-  audio_device.cpp site_voice.cpp)
+  audio_device.cpp presented_tick.cpp site_voice.cpp)
 add_library(game::app ALIAS game_app)
 # The engine build the lockstep's version gate compares: version and commit.
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD OUTPUT_VARIABLE rhp_git_rev

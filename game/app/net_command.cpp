@@ -16,6 +16,7 @@
 
 #include "game/app/commands.h"
 #include "game/app/lockstep_game.h"
+#include "game/app/presented_tick.h"
 #include "game/app/site_voice.h"
 #include "net/enet_transport.h"
 #include "rhp/core/log.h"
@@ -139,9 +140,8 @@ class VoiceHookup {
   // The tick the avatars are shown at: the last tick run plus the time since,
   // held back by the motion delay the voice asks for.
   double presented_tick() const {
-    const double since = static_cast<double>(net::steady_clock_us() - ran_at_us_) / net::kTickUs;
     const double delay = voice_ != nullptr ? voice_->motion_delay_ms() * net::kTicksPerSecond / 1000.0 : 0.0;
-    return static_cast<double>(ran_tick_) + std::min(since, 1.0) - delay;
+    return app::presented_tick(ran_tick_, net::steady_clock_us() - ran_at_us_, delay);
   }
   // Lines for stderr at the end (and the output WAV written).
   void finish(double seconds) {

@@ -12,6 +12,7 @@
 #include "game/app/commands.h"
 #include "game/app/lockstep_game.h"
 #include "game/app/play_session.h"
+#include "game/app/presented_tick.h"
 #include "game/app/render_scene.h"
 #include "game/app/site_assets.h"
 #include "game/render/context.h"
@@ -165,7 +166,6 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
   int glfw_pads = 0;
 
   using clock = std::chrono::steady_clock;
-  constexpr double kTick = 1.0 / game::sim::kTicksPerSecond;
   std::vector<rhp::symbol::Symbol> symbols;
   std::vector<std::string> last_action(n);
   // Speech bubbles: the words each participant said, shown for a while.
@@ -227,14 +227,15 @@ int run_window(WindowGame& game, const WindowSettings& settings, const SiteModel
     const bool last_frame =
         now - over_at > std::chrono::seconds(5) || (game.over() && !game.failure().empty());
 
-    const double since = std::chrono::duration<double>(now - last_tick_at).count();
+    const auto since_us = std::chrono::duration_cast<std::chrono::microseconds>(now - last_tick_at).count();
     scene.value()->set_screen_text(sim.screen_text());
     for (std::size_t p = 0; p < n; ++p) {
       if (now > bubble_until[p]) bubble[p].clear();
       scene.value()->set_speech(p, game.mouth(static_cast<int>(p)), bubble[p]);
     }
-    // Held back by the motion delay the voice asks for, so words and gestures arrive together.
-    scene.value()->update(sim.tick() + std::min(since / kTick, 1.0) - game.motion_delay_ticks());
+    // Held back by the motion delay the voice asks for, so words and gestures arrive together;
+    // the voice places its sound by the same function, so picture and voice do not drift apart.
+    scene.value()->update(presented_tick(sim.tick(), since_us, game.motion_delay_ticks()));
     if (auto st = renderer.value().draw(context.value(), scene.value()->frame(camera)); !st.ok())
       std::fprintf(stderr, "%s: %s\n", cmd, st.error().message.c_str());
 
