@@ -450,17 +450,21 @@ void LockstepSite::submit(std::uint8_t seat, std::span<const std::uint8_t> bytes
 bool LockstepSite::send_voice(std::uint8_t seat, std::span<const std::uint8_t> frame) {
   if (phase_ != Phase::playing || frame.empty() || frame.size() > kMaxVoiceBytes) return false;
   if (std::find(seats_.begin(), seats_.end(), seat) == seats_.end()) return false;
-  Voice v;
-  v.seat = seat;
-  v.frame.assign(frame.begin(), frame.end());
-  send(Channel::voice, v);
+  // Encoded from the span into the site's scratch buffer, whose capacity stays: no allocation per frame.
+  scratch_.clear();
+  encode_voice(seat, frame, scratch_);
+  transport_.send(0, Channel::voice, scratch_);
   ++counters_.voice_sent;
   return true;
 }
 
 bool LockstepSite::poll_voice(Voice& out) {
   if (voice_in_.empty()) return false;
-  out = std::move(voice_in_.front());
+  // Copied, not moved, so out.frame keeps its capacity from one frame to the next
+  // (a move would hand over the queue's buffer and free out's every frame).
+  const Voice& in = voice_in_.front();
+  out.seat = in.seat;
+  out.frame.assign(in.frame.begin(), in.frame.end());
   voice_in_.pop_front();
   return true;
 }

@@ -45,6 +45,15 @@ std::uint8_t get_seat(BinaryReader& r) {
   return s;
 }
 
+void put_voice(BinaryWriter& w, std::uint8_t seat, std::span<const std::uint8_t> frame) {
+  RHP_ASSERT(!frame.empty() && frame.size() <= kMaxVoiceBytes,
+             "wire: voice frame empty or over kMaxVoiceBytes");
+  w.u8(static_cast<std::uint8_t>(Type::voice));
+  put_seat(w, seat);
+  w.varuint(frame.size());
+  w.bytes(frame);
+}
+
 struct Encoder {
   BinaryWriter& w;
   void operator()(const Refuse& m) {
@@ -131,14 +140,7 @@ struct Encoder {
     w.i64(m.site_time_us);
     w.i64(m.host_time_us);
   }
-  void operator()(const Voice& m) {
-    RHP_ASSERT(!m.frame.empty() && m.frame.size() <= kMaxVoiceBytes,
-               "wire: voice frame empty or over kMaxVoiceBytes");
-    w.u8(static_cast<std::uint8_t>(Type::voice));
-    put_seat(w, m.seat);
-    w.varuint(m.frame.size());
-    w.bytes(m.frame);
-  }
+  void operator()(const Voice& m) { put_voice(w, m.seat, m.frame); }
 };
 
 Expected<Message> decode_body(Type type, BinaryReader& r) {
@@ -343,6 +345,12 @@ void encode(const Message& m, std::vector<std::uint8_t>& out) {
   BinaryWriter w(out);
   w.u8(kWireVersion);
   std::visit(Encoder{w}, m);
+}
+
+void encode_voice(std::uint8_t seat, std::span<const std::uint8_t> frame, std::vector<std::uint8_t>& out) {
+  BinaryWriter w(out);
+  w.u8(kWireVersion);
+  put_voice(w, seat, frame);
 }
 
 Expected<Message> decode(std::span<const std::uint8_t> bytes) {

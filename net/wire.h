@@ -150,6 +150,9 @@ using Message = std::variant<Hello, Welcome, Ready, Refuse, Input, TurnBundle, C
 // Appends the encoding of `m` to `out`. Structs over their capacities are a
 // programmer error (asserted): the host and site build them within bounds.
 void encode(const Message& m, std::vector<std::uint8_t>& out);
+// The same bytes as encode(Voice{seat, frame}), straight from the caller's
+// frame: a site sends one every 20 ms and builds no Voice (no vector) for it.
+void encode_voice(std::uint8_t seat, std::span<const std::uint8_t> frame, std::vector<std::uint8_t>& out);
 
 // Decodes one whole message. Refuses another wire version (the error says
 // which), an unknown type, a count over its capacity, ticks out of order,

@@ -233,6 +233,28 @@ TEST(Lockstep, VoiceGoesToEveryOtherSiteOnlyFromTheSeatsOwner) {
   EXPECT_EQ(b.stats().voice_received, 1u);
 }
 
+// The app polls one frame every 20 ms into the same Voice: its frame keeps its
+// buffer (a move from the queue would swap in the queue's and free the old one).
+TEST(Lockstep, PollingVoiceKeepsTheCallersFrameBuffer) {
+  Room room(2);
+  auto& a = room.add_site(0);
+  auto& b = room.add_site(1);
+  room.step(5);
+  ASSERT_EQ(a.phase(), LockstepSite::Phase::playing);
+  Voice v;
+  v.frame.reserve(kMaxVoiceBytes);
+  const std::uint8_t* const buffer = v.frame.data();
+  for (std::uint8_t i = 1; i <= 3; ++i) {
+    const std::vector<std::uint8_t> frame(i, i);
+    ASSERT_TRUE(a.send_voice(0, frame));
+    room.step(2);
+    ASSERT_TRUE(b.poll_voice(v));
+    EXPECT_EQ(v.seat, 0);
+    EXPECT_EQ(v.frame, frame);
+    EXPECT_EQ(v.frame.data(), buffer);
+  }
+}
+
 TEST(Lockstep, TheHostRefusesVoiceForAForeignSeatAndOverTheRate) {
   Room room(2);
   room.add_site(0);

@@ -213,6 +213,17 @@ TEST(WireCodec, EndPingPongRoundTrip) {
   EXPECT_EQ(pong.host_time_us, -1);
 }
 
+// A site sends voice with encode_voice: the wire must not tell it from a Voice message.
+TEST(WireCodec, EncodeVoiceWritesTheBytesOfAVoiceMessage) {
+  const std::vector<std::uint8_t> frame = {1, 2, 3, 250};
+  std::vector<std::uint8_t> as_message;
+  encode(Voice{7, frame}, as_message);
+  std::vector<std::uint8_t> from_span;
+  encode_voice(7, frame, from_span);
+  EXPECT_EQ(from_span, as_message);
+  EXPECT_EQ(from_span, (std::vector<std::uint8_t>{kWireVersion, 12, 7, 4, 1, 2, 3, 250}));
+}
+
 TEST(WireCodec, VoiceRoundTripsAndRefusesEmptyOrOversizedFrames) {
   Voice full{static_cast<std::uint8_t>(kMaxSeats - 1), std::vector<std::uint8_t>(kMaxVoiceBytes, 0xa5)};
   const Voice back = round_trip(full);
