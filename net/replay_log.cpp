@@ -116,15 +116,17 @@ Status ReplayWriter::broken(std::string message) {
   return fail(error_);
 }
 
-Status ReplayWriter::write_record(std::uint8_t type, const std::vector<std::uint8_t>& payload) {
-  std::vector<std::uint8_t> frame;
-  frame.reserve(payload.size() + 1 + kMaxVaruintBytes);
-  BinaryWriter w(frame);
+Status ReplayWriter::write_record(std::uint8_t type, const std::vector<std::uint8_t>& payload, bool flush) {
+  frame_.clear();
+  BinaryWriter w(frame_);
   w.u8(type);
   w.varuint(payload.size());
   w.bytes(payload);
-  // One write and a flush per record: a kill leaves whole records and at most a cut last one.
-  if (std::fwrite(frame.data(), 1, frame.size(), file_) != frame.size() || std::fflush(file_) != 0)
+  // One write per record, and a flush for all but voice: a kill leaves whole records and at most a
+  // cut last one. Voice frames (50 a second per speaker) wait in the stdio buffer for the next
+  // flushed record, so a kill loses at most the voice since the last tick record.
+  if (std::fwrite(frame_.data(), 1, frame_.size(), file_) != frame_.size() ||
+      (flush && std::fflush(file_) != 0))
     return broken("replay " + path_ + ": cannot write: " + std::strerror(errno));
   return {};
 }
@@ -216,20 +218,22 @@ Status ReplayWriter::end(std::int32_t last_tick, std::uint64_t checksum) {
 
 Status ReplayWriter::voice(std::uint8_t seat, std::span<const std::uint8_t> frame) {
   if (!error_.empty()) return fail(error_);
-  const std::string where = "replay " + path_ + ": voice frame";
-  if (ended_) return fail(where + " after the end");
-  if (seat >= kMaxSeats) return fail(where + " of seat " + std::to_string(seat));
+  // The message's start is built only for a refusal: a frame recorded allocates nothing.
+  const auto where = [this] { return "replay " + path_ + ": voice frame"; };
+  if (ended_) return fail(where() + " after the end");
+  if (seat >= kMaxSeats) return fail(where() + " of seat " + std::to_string(seat));
   if (frame.empty() || frame.size() > kMaxVoiceBytes)
-    return fail(where + " of " + std::to_string(frame.size()) + " bytes (1 to " +
+    return fail(where() + " of " + std::to_string(frame.size()) + " bytes (1 to " +
                 std::to_string(kMaxVoiceBytes) + ")");
   if (voice_frames_ >= kMaxReplayVoiceFrames)
-    return fail(where + ": more than " + std::to_string(kMaxReplayVoiceFrames) + " in one file");
+    return fail(where() + ": more than " + std::to_string(kMaxReplayVoiceFrames) + " in one file");
   record_.clear();
   BinaryWriter w(record_);
   w.u8(seat);
   w.varuint(frame.size());
   w.bytes(frame);
-  if (auto st = write_record(static_cast<std::uint8_t>(Record::voice), record_); !st.ok()) return st;
+  if (auto st = write_record(static_cast<std::uint8_t>(Record::voice), record_, /*flush=*/false); !st.ok())
+    return st;
   ++voice_frames_;
   return {};
 }

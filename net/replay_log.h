@@ -64,7 +64,8 @@ class ReplayWriter {
   // kReplayFlushTicks ticks, so a process killed with kill -9 leaves a readable prefix.
   Status tick(std::int32_t tick, std::span<const TurnCommand> commands);
   // One voice frame of `seat` (sent by this site or heard from another), as
-  // it went on the wire; written at once. Refused: a seat over kMaxSeats, a
+  // it went on the wire; written at once but flushed to the OS with the next
+  // tick (or state, or end) record. Refused: a seat over kMaxSeats, a
   // frame empty or over kMaxVoiceBytes, more than kMaxReplayVoiceFrames.
   Status voice(std::uint8_t seat, std::span<const std::uint8_t> frame);
   // The game ended after `last_tick` (the last tick recorded) with this sim checksum.
@@ -77,7 +78,8 @@ class ReplayWriter {
 
  private:
   ReplayWriter(std::FILE* file, std::string path);
-  Status write_record(std::uint8_t type, const std::vector<std::uint8_t>& payload);
+  // Writes one framed record; flush=false leaves it for the next flushed record.
+  Status write_record(std::uint8_t type, const std::vector<std::uint8_t>& payload, bool flush = true);
   Status flush_ticks();
   Status broken(std::string message);
 
@@ -88,6 +90,7 @@ class ReplayWriter {
   std::int32_t pending_first_ = 0;  // the first buffered tick (0: none buffered)
   std::vector<TurnCommand> pending_;
   std::vector<std::uint8_t> record_;  // reused payload buffer
+  std::vector<std::uint8_t> frame_;   // reused buffer of the framed record
   std::size_t states_ = 0;            // state records written (the reader's kMaxReplaySegments)
   std::size_t commands_ = 0;          // commands recorded (the reader's kMaxReplayCommands)
   std::size_t voice_frames_ = 0;      // voice records written (the reader's kMaxReplayVoiceFrames)

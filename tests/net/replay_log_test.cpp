@@ -157,6 +157,47 @@ TEST_F(ReplayLog, VoiceFramesRoundTripBetweenTheTicks) {
   EXPECT_TRUE(r->complete);
 }
 
+// Voice is not flushed record by record (50 frames a second per speaker); it
+// reaches the file with the next tick record, and reads back as written.
+TEST_F(ReplayLog, VoiceWrittenBetweenTickRecordsReadsBackTheSame) {
+  auto w = writer("voice-ticks.rhpreplay");
+  const std::vector<std::uint8_t> a = {4, 5}, b = {6}, c(kMaxVoiceBytes, 9);
+  const TurnCommand at1[] = {command(1, 0, 10)};
+  const TurnCommand at3[] = {command(3, 1, 20)};
+  ASSERT_TRUE(w->tick(1, at1).ok());
+  ASSERT_TRUE(w->voice(0, a).ok());
+  ASSERT_TRUE(w->voice(1, b).ok());
+  // Not yet flushed: on disk the file still ends at tick 1's record.
+  auto before = parse_replay(file_bytes(path("voice-ticks.rhpreplay")), "before");
+  ASSERT_TRUE(before.ok()) << before.error().message;
+  EXPECT_EQ(before->voice.size(), 0u);
+  EXPECT_EQ(before->last_tick, 1);
+  ASSERT_TRUE(w->tick(2, {}).ok());  // buffered: no record yet
+  ASSERT_TRUE(w->tick(3, at3).ok());
+  // As a kill now would leave it: both frames are there, after tick 1's commands.
+  auto cut = parse_replay(file_bytes(path("voice-ticks.rhpreplay")), "cut");
+  ASSERT_TRUE(cut.ok()) << cut.error().message;
+  ASSERT_EQ(cut->voice.size(), 2u);
+  EXPECT_EQ(cut->last_tick, 3);
+  ASSERT_TRUE(w->voice(1, c).ok());
+  ASSERT_TRUE(w->end(3, 77).ok());
+  w.reset();
+  auto r = read_replay(path("voice-ticks.rhpreplay"));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->voice.size(), 3u);
+  EXPECT_EQ(r->voice[0].seat, 0);
+  EXPECT_EQ(r->voice[0].frame, a);
+  EXPECT_EQ(r->voice[1].seat, 1);
+  EXPECT_EQ(r->voice[1].frame, b);
+  EXPECT_EQ(r->voice[2].seat, 1);
+  EXPECT_EQ(r->voice[2].frame, c);
+  ASSERT_EQ(r->segments.size(), 1u);
+  EXPECT_EQ(r->segments[0].commands, (std::vector<TurnCommand>{at1[0], at3[0]}));
+  EXPECT_EQ(r->last_tick, 3);
+  EXPECT_EQ(r->final_checksum, 77u);
+  EXPECT_TRUE(r->complete);
+}
+
 TEST_F(ReplayLog, HeaderOnlyFileHasNoTicks) {
   const auto bytes = header_only();
   ASSERT_EQ(bytes.size(), 80u);
