@@ -323,8 +323,7 @@ void SiteVoice::playback_frame(std::int64_t now_us) {
     }
     l->was_voice = is_voice;
     l->mouth.update(frame_);
-    for (std::size_t i = 0; i < mix_.size(); ++i)
-      mix_[i] = static_cast<voice::Sample>(std::clamp(mix_[i] + frame_[i], -32768, 32767));
+    voice::mix_into(mix_, frame_);
     worst_lateness = std::max(worst_lateness, l->buffer.lateness_p95_ms());
     ++l->frames;
     spotted_.clear();
@@ -505,8 +504,7 @@ Expected<std::vector<voice::Sample>> render_replay_voice(const net::Replay& repl
       continue;
     }
     if (out.size() < at + frame.size()) out.resize(at + frame.size(), 0);
-    for (std::size_t i = 0; i < frame.size(); ++i)
-      out[at + i] = static_cast<voice::Sample>(std::clamp(out[at + i] + frame[i], -32768, 32767));
+    voice::mix_into(std::span<voice::Sample>(out).subspan(at, frame.size()), frame);
     ++decoded;
   }
   if (decoded == 0 && skipped > 0)

@@ -22,4 +22,9 @@ using Sample = std::int16_t;
 inline constexpr double kSilenceDb = -120.0;
 double level_dbfs(std::span<const Sample> samples);
 
+// Adds `add` sample by sample into `into`, clamped to the int16 range (voices
+// mixed for the speakers or for a WAV). The spans must have the same size
+// (asserted): the caller owns both buffers and sizes them to one frame.
+void mix_into(std::span<Sample> into, std::span<const Sample> add);
+
 }  // namespace rhp::voice

@@ -30,5 +30,26 @@ TEST(LevelDbfs, SineIsThreeDbUnderItsPeak) {
   EXPECT_NEAR(level_dbfs(sine), -6.02 - 3.01, 0.05);
 }
 
+TEST(MixInto, AddsSampleBySample) {
+  std::vector<Sample> into = {0, 100, -100, 1000, -32768};
+  const std::vector<Sample> add = {0, 23, -23, -3000, 32767};
+  mix_into(into, add);
+  EXPECT_EQ(into, (std::vector<Sample>{0, 123, -123, -2000, -1}));
+  EXPECT_EQ(add, (std::vector<Sample>{0, 23, -23, -3000, 32767}));  // read only
+}
+
+TEST(MixInto, ClampsAtBothEndsInsteadOfWrapping) {
+  std::vector<Sample> into = {32000, 32767, -32000, -32768, 32767};
+  const std::vector<Sample> add = {1000, 32767, -1000, -32768, 0};
+  mix_into(into, add);
+  EXPECT_EQ(into, (std::vector<Sample>{32767, 32767, -32768, -32768, 32767}));
+}
+
+TEST(MixIntoDeathTest, SpansOfDifferentSizesAreAProgrammerError) {
+  std::vector<Sample> into(kFrameSamples, 0);
+  const std::vector<Sample> add(kFrameSamples - 1, 0);
+  EXPECT_DEATH(mix_into(into, add), "voice::mix_into: the spans differ in size");
+}
+
 }  // namespace
 }  // namespace rhp::voice
