@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
@@ -72,6 +73,13 @@ Expected<VideoFrames> VideoFrames::open(const std::vector<std::string>& sources,
       cv::VideoCapture cap;
       int index = 0;
       const bool device = is_device(src, index);
+      // A file that is not there is said so without asking OpenCV, whose
+      // backends would each probe for it (one, DC1394, enumerates USB
+      // devices and leaks the list). Names with a '%' are image sequences.
+      std::error_code ec;
+      if (!device && src.find('%') == std::string::npos && !std::filesystem::exists(src, ec)) {
+        return fail("acquire: cannot open video file " + src + " (no such file)");
+      }
       bool opened = false;
       if (device) {
         opened = cap.open(index, cv::CAP_V4L2);
@@ -82,7 +90,7 @@ Expected<VideoFrames> VideoFrames::open(const std::vector<std::string>& sources,
       if (!opened || !cap.isOpened()) {
         return fail("acquire: cannot open " + std::string(device ? "camera " : "video file ") + src +
                     (device ? " (is it plugged in, and may this user read /dev/video*?)"
-                            : " (missing or not a video)"));
+                            : " (not a video OpenCV can read)"));
       }
       if (device && width > 0 && height > 0) {
         cap.set(cv::CAP_PROP_FRAME_WIDTH, width);

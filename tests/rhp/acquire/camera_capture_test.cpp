@@ -99,7 +99,7 @@ TEST(VideoFrames, RefusesAMissingFileAndAWrongSizeByName) {
   auto missing = VideoFrames::open({::testing::TempDir() + "rhp_capture_nothing.avi"});
   ASSERT_FALSE(missing.ok());
   EXPECT_THAT(missing.error().message, HasSubstr("cannot open video file"));
-  EXPECT_THAT(missing.error().message, HasSubstr("rhp_capture_nothing.avi"));
+  EXPECT_THAT(missing.error().message, HasSubstr("rhp_capture_nothing.avi (no such file)"));
 
   const std::string path = write_video("size", 3);
   auto wrong = VideoFrames::open({path}, 640, 480);
