@@ -442,16 +442,14 @@ Status CameraRig::process(std::span<const ImageView> images, std::int64_t t_us, 
     if (!measured && single >= 0) {
       // One view: the point lies on this ray; its depth comes from the body.
       const CameraModel& cam = s.cameras[static_cast<std::size_t>(single)];
-      const glm::dvec2 ideal =
-          undistort_pixel(cam, *s.seen[static_cast<std::size_t>(single)][static_cast<std::size_t>(p)]);
-      const glm::dvec3 ray_cam =
-          glm::normalize(glm::dvec3((ideal.x - cam.cx) / cam.fx, (ideal.y - cam.cy) / cam.fy, 1.0));
       const auto [origin, dir] =
           s.ray(single, *s.seen[static_cast<std::size_t>(single)][static_cast<std::size_t>(p)]);
+      // The head's size gives its distance along the optical axis; the ray's
+      // camera-frame z turns that into a distance along the ray.
       const auto& wh = s.head_width_px[static_cast<std::size_t>(single)];
       const std::optional<double> head_depth =
           point == RigPoint::head && wh && wh->x > 2.0
-              ? std::optional<double>(cam.fx * kHeadWidth * s.body.scale() / wh->x / ray_cam.z)
+              ? std::optional<double>(cam.fx * kHeadWidth * s.body.scale() / wh->x / (cam.rotation * dir).z)
               : std::nullopt;
       measured = origin + dir * (head_depth ? *head_depth : s.one_view_depth(point, origin, dir, t_us));
       confidence[static_cast<std::size_t>(p)] = 0.5;

@@ -238,6 +238,7 @@ bool Recognizer::swing_ends_at(int arm, const glm::vec3& head, const glm::vec3& 
   const std::int64_t window_us = std::int64_t{o.swing_window_ms} * 1000;
   float before = -1.0f, peak = speed;
   std::int64_t before_dt_us = 0;
+  int before_k = 0;
   for (int k = 1; k < history_size_; ++k) {
     const Sample& s = sample_back(k);
     if (now.t_us - s.t_us > window_us || !s.arm_ok[arm]) break;
@@ -246,6 +247,7 @@ bool Recognizer::swing_ends_at(int arm, const glm::vec3& head, const glm::vec3& 
     if (before < 0.0f && now.t_us - s.t_us >= gap_us) {
       before = v;
       before_dt_us = now.t_us - s.t_us;
+      before_k = k;
     }
     peak = std::max(peak, v);
   }
@@ -255,16 +257,8 @@ bool Recognizer::swing_ends_at(int arm, const glm::vec3& head, const glm::vec3& 
   // turning the way it turns now.
   const float decel = (before - speed) * 1e6f / static_cast<float>(before_dt_us);
   const float ahead = std::min(speed * speed / (2.0f * decel), o.swing_max_predict_deg);
-  glm::vec3 motion{0.0f};
-  for (int j = 1; j < history_size_; ++j) {
-    const Sample& s = sample_back(j);
-    if (!s.arm_ok[arm]) return false;
-    if (now.t_us - s.t_us >= gap_us) {
-      motion = now.direction[arm] - s.direction[arm];
-      break;
-    }
-  }
   const glm::vec3& d = now.direction[arm];
+  const glm::vec3 motion = d - sample_back(before_k).direction[arm];
   const glm::vec3 tangent = motion - glm::dot(motion, d) * d;
   const float tangent_len = glm::length(tangent);
   if (!(tangent_len > 1e-6f)) return false;
